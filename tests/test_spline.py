@@ -62,7 +62,7 @@ def test_modal_data_errors(tmp_path):
     bad.write_text("mode,frequency_hz\n1,9.5\n")
     with pytest.raises(CaseError, match="generalized_mass"):
         read_modal_data(bad, AGARD / "mode_shapes.csv")
-    with pytest.raises(CaseError, match="cannot read"):
+    with pytest.raises(CaseError, match="not found"):
         read_modal_data(tmp_path / "none.csv", AGARD / "mode_shapes.csv")
     with pytest.raises(CaseError, match="asked for 9"):
         read_modal_data(AGARD / "modes.csv", AGARD / "mode_shapes.csv", modes=9)

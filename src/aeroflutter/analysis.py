@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from aeroflutter.aero.dlm_case import dlm_wing_system
 from aeroflutter.aero.section_model import typical_section_system
@@ -13,20 +15,17 @@ from aeroflutter.aero.strip import StripOptions, strip_system
 from aeroflutter.cases.common import KGrid, SolverTable, SpeedGrid
 from aeroflutter.cases.section import SectionCase
 from aeroflutter.cases.wing import WingCase
-from aeroflutter.errors import CaseError
+from aeroflutter.errors import AeroflutterWarning, CaseError
 from aeroflutter.flutter import METHODS, DeterminantOptions, KOptions, PKOptions, solve
 from aeroflutter.flutter.result import FlutterResult
 from aeroflutter.flutter.system import GeneralizedSystem
+from aeroflutter.resources import MemoryNeed, check_memory
 from aeroflutter.structure import compute_modes
 
 __all__ = ["Analysis", "build_system", "run_case", "solver_grid"]
 
 DEFAULT_K_GRID = (0.01, 2.0, 500)  # reduced frequencies of a k sweep when a case gives none
-DEFAULT_SPEED_COUNT = 200
-DEFAULT_SPEED_SPAN = (
-    0.02,
-    8.0,
-)  # p-k speeds, in units of b_ref times the highest natural frequency
+DEFAULT_SPEED_COUNT = 200  # p-k speeds when a case gives none, geometrically spaced
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -38,7 +37,7 @@ class Analysis:
     result: FlutterResult
 
 
-def build_system(case: Any) -> GeneralizedSystem:
+def build_system(case: Any, *, memory_limit: int | None = None) -> GeneralizedSystem:
     """The generalized system of a validated case (dispatch on its type)."""
     if isinstance(case, SectionCase):
         return typical_section_system(
@@ -48,14 +47,14 @@ def build_system(case: Any) -> GeneralizedSystem:
             theodorsen=case.solver.theodorsen,
         )
     if isinstance(case, WingCase):
-        return _wing_system(case)
+        return _wing_system(case, memory_limit)
     raise TypeError(f"no producer for {type(case).__name__}")
 
 
-def _wing_system(case: WingCase) -> GeneralizedSystem:
+def _wing_system(case: WingCase, memory_limit: int | None) -> GeneralizedSystem:
     """The system of a validated wing case: doublet lattice or strip theory."""
     if case.aero.model == "dlm":
-        return dlm_wing_system(case)
+        return dlm_wing_system(case, memory_limit=memory_limit)
     if case.wing is None:
         raise CaseError("wing", "strip theory needs the [wing] table (chord, elastic axis, mass)")
     if case.flow.density is None:
@@ -81,23 +80,91 @@ def solver_grid(solver: SolverTable, system: GeneralizedSystem, method: str) -> 
     if method == "pk":
         if solver.speed is not None:
             return SpeedGrid.linspace(solver.speed.min, solver.speed.max, solver.speed.count)
-        scale = system.reference_semi_chord * float(system.natural_frequencies.max())
-        lo, hi = DEFAULT_SPEED_SPAN
-        return SpeedGrid.linspace(lo * scale, hi * scale, DEFAULT_SPEED_COUNT)
+        return SpeedGrid(default_speeds(system))
     if solver.reduced_frequency is not None:
         g = solver.reduced_frequency
         return KGrid.linspace(g.min, g.max, g.count)
     return KGrid.linspace(*DEFAULT_K_GRID)
 
 
-def run_case(case: Any, *, method: str | None = None) -> Analysis:
-    """Build the system of ``case`` and solve it with ``method`` (default: the case's)."""
+def default_speeds(system: GeneralizedSystem) -> NDArray[np.float64]:
+    """The p-k speeds that cover what the default k sweep covers.
+
+    ``U = omega b_ref / k`` over the in-vacuo frequencies and the default k range, from
+    ``b_ref omega_min / k_max`` to ``b_ref omega_max / k_min``, geometrically spaced, so
+    that the k-method and p-k search the same speeds when a case gives no grid.
+    """
+    k_min, k_max, _ = DEFAULT_K_GRID
+    omega = system.natural_frequencies[system.natural_frequencies > 0.0]
+    b = system.reference_semi_chord
+    lo, hi = b * float(omega.min()) / k_max, b * float(omega.max()) / k_min
+    return np.geomspace(lo, hi, DEFAULT_SPEED_COUNT)
+
+
+_BYTES = 8.0  # a float64
+_LAPACK_FACTOR = 3.0  # workspace and copies beside a dense matrix
+
+
+def structure_memory(case: Any) -> list[MemoryNeed]:
+    """Estimated peak memory of the modal analysis and the doublet lattice of a case."""
+    if not isinstance(case, WingCase):
+        return []
+    needs: list[MemoryNeed] = []
+    opts = case.structure
+    wanted = opts.bending_modes + opts.torsion_modes
+    if opts.method in ("euler-bernoulli", "timoshenko"):
+        dofs = 6.0 * opts.elements
+        modes = 2 * wanted + 6
+        needs.append(
+            MemoryNeed("beam eigenproblem", "structure.elements", _BYTES * dofs * (250 + 4 * modes))
+        )
+    elif opts.method == "lumped-mass":
+        n = 2.0 * opts.elements
+        needs.append(
+            MemoryNeed(
+                "concentrated-mass eigenproblem", "structure.elements", _BYTES * 8.0 * n * n
+            )
+        )
+    elif opts.method == "analytic":
+        nodes = opts.elements + 1.0
+        needs.append(
+            MemoryNeed("analytic mode sampling", "structure.elements", _BYTES * 48.0 * nodes * wanted)
+        )
+    if case.aero.model == "dlm":
+        boxes = float(case.aero.chordwise_boxes * case.aero.spanwise_boxes)
+        per_k = 16.0 * boxes * boxes * _LAPACK_FACTOR + 64e6
+        needs.append(MemoryNeed("doublet-lattice influence matrix", "aero.spanwise_boxes", per_k))
+    return needs
+
+
+def solver_memory(system: GeneralizedSystem, method: str, grid: KGrid | SpeedGrid) -> MemoryNeed:
+    """The stacked matrices of a k sweep, a determinant sweep or the p-k iteration."""
+    n = float(system.size)
+    if isinstance(grid, SpeedGrid):
+        pairs = grid.speed.size * n
+        return MemoryNeed("p-k iteration", "solver.speed", 48.0 * pairs * (2.0 * n) ** 2)
+    count = float(grid.reduced_frequency.size)
+    return MemoryNeed(f"{method} sweep", "solver.reduced_frequency", 16.0 * 10.0 * count * n * n)
+
+
+def run_case(
+    case: Any, *, method: str | None = None, memory_limit: int | None = None
+) -> Analysis:
+    """Build the system of ``case`` and solve it with ``method`` (default: the case's).
+
+    With ``memory_limit`` (bytes) the estimated memory of every stage is checked before
+    the stage allocates anything (:mod:`aeroflutter.resources`).
+    """
     solver: SolverTable = case.solver
     name = method or solver.method
     if name not in METHODS:
         raise CaseError("--method", f"must be one of {sorted(METHODS)}, got {name!r}")
-    system = build_system(case)
+    if memory_limit is not None:
+        check_memory(structure_memory(case), memory_limit)
+    system = build_system(case, memory_limit=memory_limit)
     grid = solver_grid(solver, system, name)
+    if memory_limit is not None:
+        check_memory([solver_memory(system, name, grid)], memory_limit)
     options: Any
     if name == "pk":
         options = PKOptions(tolerance=solver.tolerance, max_iterations=solver.max_iterations)
@@ -106,7 +173,31 @@ def run_case(case: Any, *, method: str | None = None) -> Analysis:
     else:
         options = DeterminantOptions()
     result = solve(system, grid, method=name, options=options)
+    notes = unused_input_notes(case)
+    for note in notes:
+        warnings.warn(note, AeroflutterWarning, stacklevel=2)
+    if notes:
+        result = replace(result, warnings=(*notes, *result.warnings))
     return Analysis(case, system, result)
+
+
+def unused_input_notes(case: Any) -> list[str]:
+    """Warnings for inputs the chosen models cannot use (a Mach number without a
+    compressibility correction)."""
+    mach = case.flow.mach
+    if mach <= 0.0:
+        return []
+    if isinstance(case, SectionCase):
+        return [
+            f"mach = {mach:g} is not used: Theodorsen's typical-section aerodynamics are "
+            "incompressible"
+        ]
+    if isinstance(case, WingCase) and case.aero.model == "strip" and not case.aero.prandtl_glauert:
+        return [
+            f"mach = {mach:g} is not used: strip theory is incompressible unless "
+            "[aero] prandtl_glauert = true"
+        ]
+    return []
 
 
 def speed_indices(case: Any, speed: float) -> tuple[float | None, float | None]:

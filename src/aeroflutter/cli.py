@@ -1,6 +1,6 @@
 """Command line: ``aeroflutter run``, ``aeroflutter modes``, ``aeroflutter reproduce``.
 
-Exit codes (design.md): 0 success (also when no flutter is found in range), 2 invalid
+Exit codes: 0 success (also when no flutter is found in range), 2 invalid
 input or arguments (one message on stderr naming the field, no traceback), 1 internal
 failure.
 """
@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import traceback
 import warnings
@@ -19,6 +20,8 @@ from typing import Any, NoReturn
 import numpy as np
 
 from aeroflutter.errors import AeroflutterWarning, CaseError
+from aeroflutter.report.output_folder import check_output_folder, staged_output
+from aeroflutter.resources import MEMORY_LIMIT_VARIABLE, check_memory, memory_limit
 
 __all__ = ["main"]
 
@@ -35,16 +38,23 @@ def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="aeroflutter", description="Aeroelastic flutter analysis.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="solve one case file")
-    run.add_argument("case", type=Path, help="case file (TOML, see design.md)")
+    run.add_argument("case", type=Path, help="case file (TOML)")
     run.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
     run.add_argument("--out", type=Path, help="write plots, results.json and reports here")
     run.add_argument(
         "--method", choices=["k", "pk", "determinant"], help="override [solver] method"
     )
     modes = sub.add_parser("modes", help="modal analysis of a wing case")
-    modes.add_argument("case", type=Path)
-    modes.add_argument("--json", action="store_true")
-    modes.add_argument("--out", type=Path)
+    modes.add_argument("case", type=Path, help="wing case file (TOML)")
+    modes.add_argument("--json", action="store_true", help="print the modes as JSON on stdout")
+    modes.add_argument("--out", type=Path, help="write mode_shapes.png and modes.json here")
+    for command in (run, modes):
+        command.add_argument(
+            "--memory-limit",
+            metavar="SIZE",
+            help=f"refuse cases estimated to need more memory, e.g. 4G (default: "
+            f"${MEMORY_LIMIT_VARIABLE}, else half the machine's memory)",
+        )
     rep = sub.add_parser("reproduce", help="every thesis case, with references, into a report")
     rep.add_argument(
         "--out",
@@ -60,25 +70,20 @@ def _run(args: argparse.Namespace) -> int:
     from aeroflutter.cases.loader import load_case
     from aeroflutter.report.json_output import analysis_to_json
 
+    limit = memory_limit(args.memory_limit)
+    if args.out is not None:
+        check_output_folder(args.out)
     case = load_case(args.case)
-    analysis = run_case(case, method=args.method)
+    analysis = run_case(case, method=args.method, memory_limit=limit)
     data = analysis_to_json(analysis)
     if args.out is not None:
         _write_run_outputs(args.out, analysis, data)
-    if args.json:
-        print(json.dumps(data, indent=2))
-    else:
-        print(_run_summary(data))
+    _emit(strict_json(data) if args.json else _run_summary(data))
     return EXIT_OK
 
 
 def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
-    from aeroflutter.report.document import (
-        ComparisonRow,
-        ReportSection,
-        staged_output,
-        write_report,
-    )
+    from aeroflutter.report.document import ComparisonRow, ReportSection, write_report
     from aeroflutter.report.plots import plot_vg_vf
 
     with staged_output(out) as stage:
@@ -115,7 +120,7 @@ def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
             f"aeroflutter: {data['name']}",
             [ReportSection(f"{data['method']} method", text, rows, figures)],
         )
-        (stage / "results.json").write_text(json.dumps(data, indent=2), encoding="utf-8")
+        (stage / "results.json").write_text(strict_json(data), encoding="utf-8")
 
 
 def _run_summary(data: dict[str, Any]) -> str:
@@ -140,20 +145,25 @@ def _modes(args: argparse.Namespace) -> int:
     from aeroflutter.structure import compute_modes
     from aeroflutter.structure.modes import modes_to_json
 
+    from aeroflutter.analysis import structure_memory
+
+    limit = memory_limit(args.memory_limit)
+    if args.out is not None:
+        check_output_folder(args.out)
     case = load_case(args.case)
     if not isinstance(case, WingCase):
         raise CaseError("kind", 'modes needs a wing case (kind = "wing")')
     if case.structure.method == "modal":  # modes given as data: list them
         return _print_modes({"name": case.name, "modes": _modal_entries(case)}, args.json)
+    check_memory(structure_memory(case), limit)
     modes = compute_modes(case)
     data: dict[str, Any] = {"name": case.name, "modes": modes_to_json(modes)}
     if args.out is not None:
-        from aeroflutter.report.document import staged_output
         from aeroflutter.report.mode_plots import plot_mode_shapes
 
         with staged_output(args.out) as stage:
             plot_mode_shapes(modes, stage / "mode_shapes.png")
-            (stage / "modes.json").write_text(json.dumps(data, indent=2), encoding="utf-8")
+            (stage / "modes.json").write_text(strict_json(data), encoding="utf-8")
     return _print_modes(data, args.json)
 
 
@@ -176,24 +186,56 @@ def _modal_entries(case: Any) -> list[dict[str, Any]]:
 
 def _print_modes(data: dict[str, Any], as_json: bool) -> int:
     if as_json:
-        print(json.dumps(data, indent=2))
+        _emit(strict_json(data))
     else:
-        for m in data["modes"]:
-            print(f"{m['type']:>9}  {m['frequency']:12.6g} rad/s  {m['frequency_hz']:12.6g} Hz")
+        _emit(
+            "\n".join(
+                f"{m['type']:>9}  {m['frequency']:12.6g} rad/s  {m['frequency_hz']:12.6g} Hz"
+                for m in data["modes"]
+            )
+        )
     return EXIT_OK
 
 
+def _finite(value: Any) -> Any:
+    """``value`` with every non-finite float replaced by None (JSON null)."""
+    if isinstance(value, float):
+        return value if np.isfinite(value) else None
+    if isinstance(value, dict):
+        return {key: _finite(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(item) for item in value]
+    return value
+
+
+def strict_json(data: dict[str, Any]) -> str:
+    """Standard JSON: a non-finite number becomes null (never NaN or Infinity)."""
+    return json.dumps(_finite(data), indent=2, allow_nan=False)
+
+
+def _emit(text: str) -> None:
+    """Print to stdout; a reader that closed the pipe (``| head``) is not an error."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes at exit
+
+
 def _reproduce(args: argparse.Namespace) -> int:
-    from aeroflutter.report.document import comparison_table_text, staged_output
+    from aeroflutter.report.document import comparison_table_text
     from aeroflutter.reproduce import reproduce
 
     def progress(message: str) -> None:
         print(message, file=sys.stderr, flush=True)
 
+    check_output_folder(args.out)
     with staged_output(args.out) as stage:
         rows = reproduce(stage, progress=progress)
-    print(comparison_table_text(rows))
-    print(f"\nreport written to {args.out}/report.html (and report.md, results.json, plots)")
+    _emit(
+        comparison_table_text(rows)
+        + f"\n\nreport written to {args.out}/report.html (and report.md, results.json, plots)"
+    )
     return EXIT_OK
 
 
@@ -202,11 +244,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     handlers = {"run": _run, "modes": _modes, "reproduce": _reproduce}
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", AeroflutterWarning)  # reported in the output
+            warnings.simplefilter("ignore", RuntimeWarning)  # results are checked for finiteness
             return handlers[args.command](args)
     except CaseError as error:
         print(f"aeroflutter: error: {error}", file=sys.stderr)
+        return EXIT_INPUT
+    except MemoryError:
+        print(
+            "aeroflutter: error: out of memory; make the case smaller or lower "
+            f"--memory-limit / {MEMORY_LIMIT_VARIABLE} so that it is refused up front",
+            file=sys.stderr,
+        )
         return EXIT_INPUT
     except Exception:  # noqa: BLE001 - report an internal failure with its traceback
         print("aeroflutter: internal error (please report):", file=sys.stderr)

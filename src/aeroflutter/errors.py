@@ -9,7 +9,14 @@ ambiguous branch match, no flutter in range); solvers also record it in
 
 from __future__ import annotations
 
-__all__ = ["AeroflutterWarning", "CaseError"]
+__all__ = ["MAGNITUDE_LIMIT", "AeroflutterWarning", "CaseError"]
+
+MAGNITUDE_LIMIT = 1e20
+"""Every number of a case is 0 or of magnitude in [1/MAGNITUDE_LIMIT, MAGNITUDE_LIMIT].
+
+The bound holds in any consistent unit set (air density is about 1e-12 in mm-tonne-s,
+a wing's bending stiffness about 1e16 in N mm^2) and keeps every product the producers
+and solvers form (stiffness x length^4, speed^2 x density, ...) far from overflow."""
 
 
 class CaseError(ValueError):

@@ -11,6 +11,7 @@ from aeroflutter.aero.strip import interpolate_beam_shapes, numbered_mode_labels
 from aeroflutter.cases.wing import Planform, WingCase
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
+from aeroflutter.resources import check_memory, spline_memory
 from aeroflutter.structure import compute_modes
 from aeroflutter.structure.modal_data import read_modal_data
 
@@ -46,7 +47,7 @@ def _reference_semi_chord(case: WingCase, planform: Planform) -> float:
     return 0.25 * (planform.root_chord + planform.tip_chord)  # mean semi-chord
 
 
-def dlm_wing_system(case: WingCase) -> GeneralizedSystem:
+def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> GeneralizedSystem:
     """The doublet-lattice system of a wing case: modal data (plate spline) or beam modes."""
     if case.flow.density is None:
         raise CaseError("flow.density", "a wing case needs the air density (> 0)")
@@ -58,6 +59,8 @@ def dlm_wing_system(case: WingCase) -> GeneralizedSystem:
         if modes_file is None or shapes_file is None:
             raise CaseError("structure.modes_file", 'method = "modal" needs both data files')
         data = read_modal_data(modes_file, shapes_file)
+        if memory_limit is not None:
+            check_memory([spline_memory(data.points.shape[0], grid.area.size)], memory_limit)
         g_load, _ = plate_spline(data.points, load)
         g_recv, gx_recv = plate_spline(data.points, receiving)
         modes = BoxModes(

@@ -64,7 +64,12 @@ def plate_spline(
     system[:n, n + 2] = system[n + 2, :n] = s_[:, 1]
     rhs = np.zeros((n + 3, n))
     rhs[:n, :] = np.eye(n)
-    coefficients = np.linalg.solve(system, rhs)  # (n + 3, n): F_i, a0, a1, a2 per unit z_k
+    try:
+        coefficients = np.linalg.solve(system, rhs)  # (n + 3, n): F_i, a0, a1, a2 per unit z_k
+    except np.linalg.LinAlgError:
+        raise ValueError(
+            "plate spline: the structural points must be at least 3, distinct and not collinear"
+        ) from None
     dx = a_[:, None, 0] - s_[None, :, 0]
     dy = a_[:, None, 1] - s_[None, :, 1]
     basis = np.hstack([_kernel(dx, dy), np.ones((a.shape[0], 1)), a_[:, :1], a_[:, 1:2]])

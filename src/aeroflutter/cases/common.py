@@ -11,9 +11,16 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
-from aeroflutter.errors import CaseError
+from aeroflutter.errors import MAGNITUDE_LIMIT, CaseError
 
 __all__ = [
     "FlowTable",
@@ -27,10 +34,29 @@ __all__ = [
 ]
 
 
-class StrictModel(BaseModel):
-    """Base of every case table: unknown keys are errors, values are not coerced."""
+def _check_magnitude(value: Any) -> Any:
+    if isinstance(value, float):
+        if value != 0.0 and not 1.0 / MAGNITUDE_LIMIT <= abs(value) <= MAGNITUDE_LIMIT:
+            raise ValueError(
+                f"must be 0 or of magnitude between {1.0 / MAGNITUDE_LIMIT:g} and "
+                f"{MAGNITUDE_LIMIT:g} (in any consistent unit set), got {value!r}"
+            )
+    elif isinstance(value, list):
+        for item in value:
+            _check_magnitude(item)
+    return value
 
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+class StrictModel(BaseModel):
+    """Base of every case table: unknown keys are errors, values are not coerced, every
+    number is finite and of a sensible magnitude (:data:`MAGNITUDE_LIMIT`)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, allow_inf_nan=False)
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _sensible_magnitude(cls, value: Any) -> Any:
+        return _check_magnitude(value)
 
 
 class GridTable(StrictModel):
@@ -38,7 +64,7 @@ class GridTable(StrictModel):
 
     min: float = Field(gt=0.0, description="smallest value, > 0")
     max: float = Field(gt=0.0, description="largest value, > min")
-    count: int = Field(ge=2, le=1_000_000, description="number of points, 2 .. 1e6")
+    count: int = Field(ge=2, le=100_000, description="number of points, 2 .. 100000")
 
     @model_validator(mode="after")
     def _ordered(self) -> GridTable:
@@ -64,6 +90,10 @@ class FlowTable(StrictModel):
     speed_of_sound: float | None = Field(default=None, gt=0.0, description="> 0")
 
 
+K_RANGE = (1e-4, 100.0)
+"""Reduced frequencies a k grid may span."""
+
+
 class SolverTable(StrictModel):
     """``[solver]``: method, Theodorsen variant and the k / speed grids."""
 
@@ -71,9 +101,21 @@ class SolverTable(StrictModel):
     theodorsen: Literal["exact", "jones", "one-pole"] = "exact"
     reduced_frequency: GridTable | None = None
     speed: GridTable | None = None
-    structural_damping: float | None = Field(default=None, ge=-0.5, le=0.5)
-    tolerance: float = Field(default=1e-8, gt=0.0, lt=1e-2)
+    structural_damping: float | None = Field(
+        default=None, ge=0.0, le=0.5, description="g in [0, 0.5]"
+    )
+    tolerance: float = Field(default=1e-8, ge=1e-14, lt=1e-2, description="[1e-14, 1e-2)")
     max_iterations: int = Field(default=60, ge=1, le=10_000)
+
+    @field_validator("reduced_frequency", mode="after")
+    @classmethod
+    def _reduced_frequency_range(cls, grid: GridTable | None) -> GridTable | None:
+        if grid is not None and not (K_RANGE[0] <= grid.min and grid.max <= K_RANGE[1]):
+            raise ValueError(
+                f"k = omega b_ref / U must lie in [{K_RANGE[0]:g}, {K_RANGE[1]:g}], "
+                f"got {grid.min!r} .. {grid.max!r}"
+            )
+        return grid
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -141,7 +183,7 @@ def validation_error_to_case_error(
     ctx = first.get("ctx") or {}
     received = first.get("input")
     if kind == "extra_forbidden":
-        message = "unknown key (not part of the case-file schema, see design.md)"
+        message = "unknown key (not part of the case-file schema)"
     elif kind == "missing":
         message = "required key is missing"
     elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
@@ -154,6 +196,8 @@ def validation_error_to_case_error(
         message = f"must be {bound}, got {received!r}"
     elif kind == "literal_error":
         message = f"must be one of {ctx.get('expected')}, got {received!r}"
+    elif kind == "finite_number":
+        message = f"must be a finite number, got {received!r}"
     elif kind.endswith("_type") or kind.endswith("_parsing"):
         message = f"wrong type: {first['msg'].lower()}, got {received!r}"
     else:

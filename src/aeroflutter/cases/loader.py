@@ -8,10 +8,13 @@ from typing import Any
 
 from aeroflutter.cases.section import SectionCase, parse_section_case
 from aeroflutter.errors import CaseError
+from aeroflutter.files import read_text_file
 
-__all__ = ["load_case", "parse_case"]
+__all__ = ["CASE_FILE_LIMIT", "load_case", "parse_case"]
 
 _KINDS = ("section", "wing")
+CASE_FILE_LIMIT = 1 << 20
+"""Largest case file read, in bytes (a case is a page of TOML)."""
 
 
 def parse_case(data: dict[str, Any], *, base_dir: Path | None = None) -> Any:
@@ -34,17 +37,19 @@ def load_case(path: str | Path) -> SectionCase | Any:
     Raises
     ------
     CaseError
-        The file is missing, not TOML, or fails validation (the message names the field).
+        The file is missing, not a regular UTF-8 file under :data:`CASE_FILE_LIMIT`
+        bytes, not TOML, nested too deeply, or fails validation (the message names the
+        field).
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise CaseError("", f"case file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise CaseError("", f"cannot read case file {path}: {error}") from None
+    text = read_text_file(path, "", what="case file", limit=CASE_FILE_LIMIT)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise CaseError("", f"{path} is not valid TOML: {error}") from None
-    return parse_case(data, base_dir=path.parent)
+    except RecursionError:
+        raise CaseError("", f"{path}: tables or arrays nested too deeply") from None
+    try:
+        return parse_case(data, base_dir=path.parent)
+    except RecursionError:
+        raise CaseError("", f"{path}: tables or arrays nested too deeply") from None

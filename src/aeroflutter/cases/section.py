@@ -41,7 +41,7 @@ class SectionTable(StrictModel):
     mass_ratio: float = Field(gt=0.0, description="mu > 0")
     omega_plunge: float = Field(gt=0.0, description="> 0 rad/s")
     omega_pitch: float = Field(gt=0.0, description="> 0 rad/s")
-    structural_damping: float = Field(default=0.0, ge=-0.5, le=0.5, description="g in [-0.5, 0.5]")
+    structural_damping: float = Field(default=0.0, ge=0.0, le=0.5, description="g in [0, 0.5]")
     hinge: float | None = Field(default=None, gt=-1.0, lt=1.0, description="c in (-1, 1)")
     flap_cg_offset: float | None = Field(
         default=None, ge=-2.0, le=2.0, description="x_beta in [-2, 2]"

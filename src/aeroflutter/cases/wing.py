@@ -233,6 +233,9 @@ class WingCase:
     reference: ReferenceTable = ReferenceTable()
 
 
+ISOTROPY_TOLERANCE = 0.02
+"""Relative mismatch allowed between a given G and E / (2 (1 + nu)) (rounded handbook data)."""
+
 _PROPERTY_MIN = {"flapwise_rotary_inertia": 0.0, "chordwise_rotary_inertia": 0.0}
 
 
@@ -302,6 +305,15 @@ def _sections(w: WingTable) -> RectangularSections | TabulatedProperties:
             "with [wing.root] and [wing.tip], or [wing.properties]",
         )
     mat = w.material
+    if mat.poisson_ratio is not None and mat.shear_modulus is not None:
+        isotropic_g = mat.youngs_modulus / (2.0 * (1.0 + mat.poisson_ratio))
+        if abs(mat.shear_modulus - isotropic_g) > ISOTROPY_TOLERANCE * isotropic_g:
+            raise CaseError(
+                "wing.material.shear_modulus",
+                f"must match E / (2 (1 + nu)) = {isotropic_g:.6g} within "
+                f"{100 * ISOTROPY_TOLERANCE:g} % for an isotropic material, got "
+                f"{mat.shear_modulus!r}; give only one of poisson_ratio and shear_modulus",
+            )
     if mat.poisson_ratio is None and mat.shear_modulus is None:
         raise CaseError(
             "wing.material.poisson_ratio",

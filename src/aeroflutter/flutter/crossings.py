@@ -1,8 +1,16 @@
-"""Zero crossings of damping on followed branches: flutter onsets, recoveries, humps."""
+"""Zero crossings of damping on followed branches: flutter onsets, recoveries, humps.
+
+A crossing is classified along the solver's own sweep parameter, the order in which a
+branch's samples are stored: speed for the p-k method, ``1/k`` for the k-method (the V-g
+convention: an onset is where the required damping g rises through zero as ``1/k``
+increases, whatever the speed does; near a crossing a k-method branch's speed can fold
+back, so speed is not a valid parameter there).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -11,45 +19,102 @@ from scipy.optimize import brentq
 
 from aeroflutter.flutter.result import Branch, FlutterPoint
 
-__all__ = ["find_crossings"]
+__all__ = ["Crossings", "DAMPING_NOISE", "find_crossings", "refine_root"]
+
+DAMPING_NOISE = 1e-9
+"""|g| at or below which a sample counts as zero damping: no sign is read from it."""
 
 Refiner = Callable[[int, int], tuple[float, float, float] | None]
 """``refine(branch, i)`` -> (speed, frequency, k) of the zero between samples i and i+1."""
 
 
+@dataclass(frozen=True, slots=True)
+class Crossings:
+    """The crossings found on a set of branches and what looked suspicious about them."""
+
+    points: tuple[FlutterPoint, ...]
+    notes: tuple[str, ...] = ()
+
+
+def _signed_samples(g: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Sign of each finite sample, 0 within :data:`DAMPING_NOISE` of zero, NaN if not finite."""
+    sign = np.sign(g)
+    sign[np.abs(g) <= DAMPING_NOISE] = 0.0
+    return sign
+
+
 def find_crossings(
-    branches: Sequence[Branch], *, refine: Refiner | None = None
-) -> tuple[FlutterPoint, ...]:
+    branches: Sequence[Branch],
+    *,
+    refine: Refiner | None = None,
+) -> Crossings:
     """Every sign change of damping on every branch, sorted by speed.
 
-    A change from negative to positive damping with increasing speed is an ``"onset"``;
-    the reverse is a ``"recovery"``. An onset followed by a recovery on the same branch
+    A sign change is read between consecutive samples whose damping is clearly nonzero
+    (``|g| > DAMPING_NOISE``); samples at zero within that noise carry no sign, so a
+    branch that only touches zero (e.g. with negligible aerodynamics) has no crossing.
+    Going from negative to positive damping along the sweep (increasing sample index) is
+    an ``"onset"`` (``"divergence"`` for a non-oscillatory root), the reverse a
+    ``"recovery"``. An onset followed later in the sweep by a recovery on the same branch
     is flagged ``hump``. Without ``refine`` the crossing is interpolated linearly in
-    damping between the two samples.
+    damping between the two samples; a crossing bracketed across samples at zero damping
+    is placed at the first of them and noted.
+
+    Parameters
+    ----------
+    branches : sequence of Branch
+        Samples in sweep order.
+    refine : callable, optional
+        Locates the zero between adjacent samples (see :data:`Refiner`).
     """
     points: list[FlutterPoint] = []
+    notes: list[str] = []
     for j, br in enumerate(branches):
         g = br.damping
-        idx = np.flatnonzero((g[:-1] < 0.0) & (g[1:] >= 0.0) | (g[:-1] >= 0.0) & (g[1:] < 0.0))
-        found: list[FlutterPoint] = []
-        for i in idx:  # a handful of crossings per branch
-            rising_with_speed = (g[i + 1] - g[i]) * (br.speed[i + 1] - br.speed[i]) > 0.0
-            located = refine(j, int(i)) if refine is not None else None
-            if located is None:
-                located = _interpolate(br, int(i))
-            speed, omega, k = located
-            static = omega == 0.0 or (br.frequency[i] == 0.0 and br.frequency[i + 1] == 0.0)
-            kind: Literal["onset", "recovery", "divergence"] = (
-                "recovery" if not rising_with_speed else "divergence" if static else "onset"
+        sign = _signed_samples(g)
+        nonzero = np.flatnonzero(np.isfinite(sign) & (sign != 0.0))
+        if nonzero.size and sign[nonzero[0]] > 0.0:
+            first = int(nonzero[0])
+            notes.append(
+                f"{br.label} is unstable (g = {g[first]:.3g}) from the start of the sweep "
+                f"(U = {br.speed[0]:.4g}); flutter may lie below the swept range"
             )
-            found.append(FlutterPoint(speed, omega, k, j, kind))
-        found.sort(key=lambda p: p.speed)
-        for n, p in enumerate(found):
-            if p.kind == "onset" and any(q.kind == "recovery" for q in found[n + 1 :]):
-                found[n] = FlutterPoint(p.speed, p.frequency, p.reduced_frequency, j, "onset", True)
-        points.extend(found)
+        change = nonzero[:-1][sign[nonzero[:-1]] != sign[nonzero[1:]]]
+        after = nonzero[1:][sign[nonzero[:-1]] != sign[nonzero[1:]]]
+        found: list[tuple[int, FlutterPoint]] = []
+        for i, m in zip(change, after, strict=True):  # a handful of crossings per branch
+            i, m = int(i), int(m)
+            rising = sign[m] > 0.0
+            if m == i + 1:
+                located = refine(j, i) if refine is not None else None
+                if located is None:
+                    located = _interpolate(br, i)
+            else:  # bracketed across samples at zero damping within noise
+                located = (
+                    float(br.speed[i + 1]),
+                    float(br.frequency[i + 1]),
+                    float(br.reduced_frequency[i + 1]),
+                )
+                notes.append(
+                    f"{br.label}: damping is zero within {DAMPING_NOISE:g} at "
+                    f"{m - i - 1} sample(s) from U = {br.speed[i + 1]:.4g}; the crossing "
+                    f"is placed at that grid point"
+                )
+            speed, omega, k = located
+            static = omega == 0.0 or (br.frequency[i] == 0.0 and br.frequency[m] == 0.0)
+            kind: Literal["onset", "recovery", "divergence"] = (
+                "recovery" if not rising else "divergence" if static else "onset"
+            )
+            found.append((i, FlutterPoint(speed, omega, k, j, kind)))
+        for n, (_, p) in enumerate(found):  # in sweep order
+            if p.kind == "onset" and any(q.kind == "recovery" for _, q in found[n + 1 :]):
+                found[n] = (
+                    found[n][0],
+                    FlutterPoint(p.speed, p.frequency, p.reduced_frequency, j, "onset", True),
+                )
+        points.extend(p for _, p in found)
     points.sort(key=lambda p: p.speed)
-    return tuple(points)
+    return Crossings(tuple(points), tuple(notes))
 
 
 def _interpolate(br: Branch, i: int) -> tuple[float, float, float]:

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from aeroflutter.errors import AeroflutterWarning
+from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
 from aeroflutter.flutter.crossings import refine_root
 from aeroflutter.flutter.divergence import divergence_speed
 from aeroflutter.flutter.kmethod import k_method_matrices
@@ -155,7 +156,9 @@ def solve_determinant(
             omega = 1.0 / np.sqrt(xf)
             points.append(FlutterPoint(float(omega * b / kf), float(omega), float(kf), col))
     points.sort(key=lambda p: p.speed)
-    notes = [] if points else [f"no flutter point for k = {k[0]:.4g} .. {k[-1]:.4g}"]
+    notes = negligible_aero_note(aero_to_structure_ratio(system, reduced_frequency=k))
+    if not points:
+        notes.append(f"no flutter point for k = {k[0]:.4g} .. {k[-1]:.4g}")
     for note in notes:
         warnings.warn(note, AeroflutterWarning, stacklevel=2)
     return FlutterResult(

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from aeroflutter.errors import AeroflutterWarning
+from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
 from aeroflutter.flutter.crossings import find_crossings, refine_root
 from aeroflutter.flutter.divergence import divergence_speed
 from aeroflutter.flutter.result import Branch, FlutterResult, WorkCounters
@@ -194,7 +195,10 @@ def solve_k(
         w = 1.0 / np.sqrt(value.real)
         return float(w * b / root), float(w), float(root)
 
-    points = find_crossings(branches, refine=refine if options.refine else None)
+    crossings = find_crossings(branches, refine=refine if options.refine else None)
+    points = crossings.points
+    notes.extend(crossings.notes)
+    notes.extend(negligible_aero_note(aero_to_structure_ratio(system, reduced_frequency=k)))
     if not any(p.kind == "onset" for p in points):
         notes.append(f"no flutter onset in the swept range k = {k[-1]:.4g} .. {k[0]:.4g}")
     for note in notes:

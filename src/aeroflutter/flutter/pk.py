@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from aeroflutter.errors import AeroflutterWarning
+from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
 from aeroflutter.flutter.crossings import find_crossings, refine_root
 from aeroflutter.flutter.divergence import divergence_speed
 from aeroflutter.flutter.result import Branch, FlutterResult, WorkCounters
@@ -312,7 +313,10 @@ def solve_pk(
         w = abs(p.imag)
         return u_f, w, w * b / u_f
 
-    points = find_crossings(branches, refine=refine if options.refine else None)
+    crossings = find_crossings(branches, refine=refine if options.refine else None)
+    points = crossings.points
+    notes.extend(crossings.notes)
+    notes.extend(negligible_aero_note(aero_to_structure_ratio(system, speed=speed)))
     if not any(pt.kind == "onset" for pt in points):
         notes.append(f"no flutter onset in the swept range U = {speed[0]:.4g} .. {speed[-1]:.4g}")
     for note in notes:

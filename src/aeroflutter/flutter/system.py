@@ -60,7 +60,10 @@ class GeneralizedSystem:
     mach : float
         Mach number passed to ``aero``.
     structural_damping : float
-        ``g`` in ``(1 + i g) K``.
+        ``g`` in ``(1 + i g) K``, in [0, 1]. Negative g is refused: it makes the structure
+        unstable without air, so no flutter speed exists, and the determinant method
+        (which cannot tell an onset from a recovery) would report the speed at which the
+        air first stabilises it.
     dof_labels : tuple of str
         Name of each generalized coordinate (e.g. ``("h", "alpha")``).
     natural_frequencies : ndarray, shape (n,)
@@ -96,6 +99,13 @@ class GeneralizedSystem:
             raise ValueError("reference_semi_chord must be positive")
         if self.density <= 0.0 or not np.isfinite(self.density):
             raise ValueError("density must be positive")
+        if not 0.0 <= self.structural_damping <= 1.0:
+            raise ValueError(
+                "structural_damping must be in [0, 1] (g < 0 would make the structure "
+                f"unstable in vacuo), got {self.structural_damping!r}"
+            )
+        if not (0.0 <= self.mach < 1.0):
+            raise ValueError(f"mach must be in [0, 1), got {self.mach!r}")
         q = np.asarray(self.aero(np.array([0.0, 0.5]), self.mach))
         if q.shape != (2, n, n) or not np.all(np.isfinite(q)):
             raise ValueError(f"aero(k, mach) must return finite (n_k, {n}, {n}) arrays")

@@ -1,13 +1,10 @@
-"""Markdown and self-contained HTML reports, the comparison table, atomic output."""
+"""Markdown and self-contained HTML reports and the comparison table."""
 
 from __future__ import annotations
 
 import base64
 import html
-import shutil
-import tempfile
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,7 +12,6 @@ __all__ = [
     "ComparisonRow",
     "ReportSection",
     "comparison_table_text",
-    "staged_output",
     "write_report",
 ]
 
@@ -52,6 +48,21 @@ class ReportSection:
     figures: tuple[str, ...] = ()  # file names inside the output folder
 
 
+_MARKDOWN_SPECIAL = "\\`*_{}[]<>()#+-.!|$~"
+
+
+def markdown_escape(text: str) -> str:
+    """``text`` with every Markdown (and math) metacharacter backslash-escaped, one line.
+
+    Examples
+    --------
+    >>> print(markdown_escape("a*b_$x$ | [c](d)"))
+    a\\*b\\_\\$x\\$ \\| \\[c\\]\\(d\\)
+    """
+    flat = " ".join(text.splitlines())
+    return "".join("\\" + ch if ch in _MARKDOWN_SPECIAL else ch for ch in flat)
+
+
 def _fmt(value: float | None, digits: int = 5) -> str:
     return "-" if value is None else f"{value:.{digits}g}"
 
@@ -86,8 +97,9 @@ def _markdown_table(rows: Sequence[ComparisonRow]) -> list[str]:
     out = ["| " + " | ".join((*_HEADER, "note")) + " |", "|" + "---|" * (len(_HEADER) + 1)]
     for r in rows:
         out.append(
-            f"| {r.case} | {r.quantity} | {_fmt(r.reference)} | {_fmt(r.thesis)} | "
-            f"{_fmt(r.aeroflutter)} | {_pct(r.relative_difference)} | {r.note} |"
+            f"| {markdown_escape(r.case)} | {markdown_escape(r.quantity)} | "
+            f"{_fmt(r.reference)} | {_fmt(r.thesis)} | {_fmt(r.aeroflutter)} | "
+            f"{_pct(r.relative_difference)} | {markdown_escape(r.note)} |"
         )
     return out
 
@@ -123,13 +135,13 @@ _CSS = (
 
 def write_report(folder: Path, title: str, sections: Sequence[ReportSection]) -> None:
     """Write ``report.md`` and a self-contained ``report.html`` (figures embedded)."""
-    md = [f"# {title}", ""]
+    md = [f"# {markdown_escape(title)}", ""]
     parts = [
         f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
         f"</title><style>{_CSS}</style></head><body><h1>{html.escape(title)}</h1>"
     ]
     for s in sections:
-        md += [f"## {s.heading}", ""]
+        md += [f"## {markdown_escape(s.heading)}", ""]
         parts.append(f"<h2>{html.escape(s.heading)}</h2>")
         for p in s.paragraphs:
             md += [p, ""]
@@ -146,29 +158,6 @@ def write_report(folder: Path, title: str, sections: Sequence[ReportSection]) ->
     parts.append("</body></html>")
     (folder / "report.md").write_text("\n".join(md), encoding="utf-8")
     (folder / "report.html").write_text("".join(parts), encoding="utf-8")
-
-
-@contextmanager
-def staged_output(out_dir: Path) -> Iterator[Path]:
-    """Write into a temporary folder; move its files into ``out_dir`` only on success.
-
-    Nothing is left half-written: on an exception the staging folder is removed and
-    ``out_dir`` is untouched.
-    """
-    out_dir = Path(out_dir)
-    parent = out_dir.resolve().parent
-    parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".aeroflutter-", dir=parent))
-    try:
-        yield stage
-        out_dir.mkdir(parents=True, exist_ok=True)
-        for item in stage.iterdir():
-            target = out_dir / item.name
-            if target.is_dir():
-                shutil.rmtree(target)
-            item.replace(target)
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
 
 
 Writer = Callable[[Path], None]

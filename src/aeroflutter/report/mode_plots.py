@@ -52,7 +52,7 @@ def plot_mode_shapes(modes: Modes, path: str | Path, *, title: str | None = None
     ax_w.set_ylabel("normalised shape")
     handles, labels = ax_w.get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize="small")
-    fig.suptitle(title or f"Mode shapes ({modes.method})")
+    fig.suptitle(title or f"Mode shapes ({modes.method})", parse_math=False)
     rows = (len(labels) + 1) // 2
     fig.tight_layout(rect=(0.0, 0.05 + 0.045 * rows, 1.0, 1.0))
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -74,7 +74,7 @@ def plot_vg_vf(
     ax_g.set_ylabel("damping g")
     ax_f.set_ylabel("frequency f [Hz]")
     ax_f.set_xlabel(speed_label)
-    ax_g.set_title(title or f"{result.method} method")
+    ax_g.set_title(title or f"{result.method} method", parse_math=False)  # user text, verbatim
     for ax in (ax_g, ax_f):
         ax.grid(True, alpha=0.3)
     if result.branches:
@@ -108,7 +108,7 @@ def plot_study_map(
             text = "none" if not np.isfinite(values[i, j]) else f"{values[i, j]:.1f}"
             ax.text(j, i, text, ha="center", va="center", color="w", fontsize=10)
     fig.colorbar(image, ax=ax)
-    ax.set_title(title)
+    ax.set_title(title, parse_math=False)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

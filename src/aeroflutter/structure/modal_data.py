@@ -1,24 +1,26 @@
 """Modal data given at points of the planform (ground vibration test or another FE code).
 
-The case-file layout of design.md (``[structure] method = "modal"``): ``modes_file`` with
+The case-file layout (``[structure] method = "modal"``): ``modes_file`` with
 columns ``mode, frequency_hz, generalized_mass`` (``generalized_mass_kg`` is accepted) and
 ``shapes_file`` with columns ``point, x_m, y_m, phi_1 .. phi_n``: the out-of-plane
 deflection of each mode (per unit generalized coordinate) at points (x aft, y outboard).
-``shared/reference/agard445/`` has this layout.
+The AGARD 445.6 data shipped in ``cases/builtin/agard445/`` have this layout.
 """
 
 from __future__ import annotations
 
 import csv
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.errors import CaseError
+from aeroflutter.errors import MAGNITUDE_LIMIT, CaseError
+from aeroflutter.files import read_text_file
 
-__all__ = ["ModalData", "read_modal_data"]
+__all__ = ["DATA_FILE_LIMIT", "ModalData", "check_spline_points", "read_modal_data"]
 
 _MASS_COLUMNS = ("generalized_mass", "generalized_mass_kg")
 
@@ -66,12 +68,41 @@ class ModalData:
         return self.frequency / (2.0 * np.pi)
 
 
+DATA_FILE_LIMIT = 16 << 20
+"""Largest modal data file read, in bytes."""
+
+
 def _rows(path: Path, field: str) -> list[dict[str, str]]:
+    text = read_text_file(path, field, what="data file", limit=DATA_FILE_LIMIT)
     try:
-        with path.open(newline="", encoding="utf-8") as f:
-            return list(csv.DictReader(f))
-    except OSError as error:
-        raise CaseError(field, f"cannot read {path}: {error}") from None
+        return list(csv.DictReader(io.StringIO(text, newline="")))
+    except csv.Error as error:
+        raise CaseError(field, f"{path.name} is not a valid CSV file: {error}") from None
+
+
+def check_spline_points(points: NDArray[np.float64], field: str) -> None:
+    """Points an infinite-plate spline can pass through: >= 3, distinct, not collinear.
+
+    Raises
+    ------
+    CaseError
+        Naming ``field``, with the offending point(s).
+    """
+    if points.shape[0] < 3:
+        raise CaseError(field, f"a plate spline needs at least 3 points, got {points.shape[0]}")
+    _, first, counts = np.unique(points, axis=0, return_index=True, return_counts=True)
+    if np.any(counts > 1):
+        dup = points[first[counts > 1][0]]
+        raise CaseError(
+            field, f"point (x, y) = ({dup[0]:g}, {dup[1]:g}) is given more than once"
+        )
+    centred = points - points.mean(axis=0)
+    extent = float(np.abs(centred).max())
+    singular = np.linalg.svd(centred / extent, compute_uv=False)
+    if singular[-1] <= 1e-9 * singular[0]:
+        raise CaseError(
+            field, "the points lie on one line; a plate spline needs points spread over an area"
+        )
 
 
 def _number(row: dict[str, str], key: str, field: str, path: Path) -> float:
@@ -79,8 +110,14 @@ def _number(row: dict[str, str], key: str, field: str, path: Path) -> float:
         value = float(row[key])
     except (KeyError, TypeError, ValueError):
         raise CaseError(field, f"{path.name}: column {key!r} missing or not a number") from None
-    if not np.isfinite(value):
-        raise CaseError(field, f"{path.name}: column {key!r} must be finite, got {value}")
+    if not np.isfinite(value) or (
+        value != 0.0 and not 1.0 / MAGNITUDE_LIMIT <= abs(value) <= MAGNITUDE_LIMIT
+    ):
+        raise CaseError(
+            field,
+            f"{path.name}: column {key!r} must be finite, 0 or of magnitude between "
+            f"{1.0 / MAGNITUDE_LIMIT:g} and {MAGNITUDE_LIMIT:g}, got {value}",
+        )
     return value
 
 
@@ -122,7 +159,8 @@ def read_modal_data(modes_file: Path, shapes_file: Path, *, modes: int | None = 
     deflection = np.array(
         [[_number(r, f"phi_{i + 1}", field, shapes_file) for r in shape_rows] for i in range(count)]
     )
-    types = tuple(_mode_type(r.get("description", "")) for r in mode_rows[:count])
+    check_spline_points(points, field)
+    types = tuple(_mode_type(r.get("description") or "") for r in mode_rows[:count])
     return ModalData(2.0 * np.pi * freq_hz[:count], mass[:count], points, deflection, types)
 
 
