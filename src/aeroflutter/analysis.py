@@ -121,14 +121,14 @@ def structure_memory(case: Any) -> list[MemoryNeed]:
     elif opts.method == "lumped-mass":
         n = 2.0 * opts.elements
         needs.append(
-            MemoryNeed(
-                "concentrated-mass eigenproblem", "structure.elements", _BYTES * 8.0 * n * n
-            )
+            MemoryNeed("concentrated-mass eigenproblem", "structure.elements", _BYTES * 8.0 * n * n)
         )
     elif opts.method == "analytic":
         nodes = opts.elements + 1.0
         needs.append(
-            MemoryNeed("analytic mode sampling", "structure.elements", _BYTES * 48.0 * nodes * wanted)
+            MemoryNeed(
+                "analytic mode sampling", "structure.elements", _BYTES * 48.0 * nodes * wanted
+            )
         )
     if case.aero.model == "dlm":
         boxes = float(case.aero.chordwise_boxes * case.aero.spanwise_boxes)
@@ -147,9 +147,7 @@ def solver_memory(system: GeneralizedSystem, method: str, grid: KGrid | SpeedGri
     return MemoryNeed(f"{method} sweep", "solver.reduced_frequency", 16.0 * 10.0 * count * n * n)
 
 
-def run_case(
-    case: Any, *, method: str | None = None, memory_limit: int | None = None
-) -> Analysis:
+def run_case(case: Any, *, method: str | None = None, memory_limit: int | None = None) -> Analysis:
     """Build the system of ``case`` and solve it with ``method`` (default: the case's).
 
     With ``memory_limit`` (bytes) the estimated memory of every stage is checked before

@@ -140,12 +140,11 @@ def _run_summary(data: dict[str, Any]) -> str:
 
 
 def _modes(args: argparse.Namespace) -> int:
+    from aeroflutter.analysis import structure_memory
     from aeroflutter.cases.loader import load_case
     from aeroflutter.cases.wing import WingCase
     from aeroflutter.structure import compute_modes
     from aeroflutter.structure.modes import modes_to_json
-
-    from aeroflutter.analysis import structure_memory
 
     limit = memory_limit(args.memory_limit)
     if args.out is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import matplotlib
@@ -9,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
 from aeroflutter.flutter.result import FlutterResult  # noqa: E402
 
@@ -79,10 +81,18 @@ def plot_vg_vf(
         ax.grid(True, alpha=0.3)
     if result.branches:
         ax_g.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return path
+
+
+def save_figure(fig: Figure, path: Path) -> None:
+    """Lay out, save (PNG, 110 dpi) and close ``fig``; user text in a script the font
+    lacks is drawn as boxes without a warning on the terminal."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Glyph .* missing from", category=UserWarning)
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def plot_study_map(
@@ -109,7 +119,5 @@ def plot_study_map(
             ax.text(j, i, text, ha="center", va="center", color="w", fontsize=10)
     fig.colorbar(image, ax=ax)
     ax.set_title(title, parse_math=False)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)
     return path

@@ -93,9 +93,7 @@ def check_spline_points(points: NDArray[np.float64], field: str) -> None:
     _, first, counts = np.unique(points, axis=0, return_index=True, return_counts=True)
     if np.any(counts > 1):
         dup = points[first[counts > 1][0]]
-        raise CaseError(
-            field, f"point (x, y) = ({dup[0]:g}, {dup[1]:g}) is given more than once"
-        )
+        raise CaseError(field, f"point (x, y) = ({dup[0]:g}, {dup[1]:g}) is given more than once")
     centred = points - points.mean(axis=0)
     extent = float(np.abs(centred).max())
     singular = np.linalg.svd(centred / extent, compute_uv=False)
