@@ -11,7 +11,7 @@ user's ``report.md/`` in it, an earlier run's output). Every run must:
 - leave the file system exactly as it was when it fails, and never delete or change a
   file it did not write.
 
-The suite runs ``AEROFLUTTER_FUZZ_EXAMPLES`` examples (default 150). Run as a script for
+The suite runs ``AEROFLUTTER_FUZZ_EXAMPLES`` examples (default 300). Run as a script for
 the long local campaign, each example in a forked child whose time and peak memory are
 measured::
 
@@ -36,7 +36,7 @@ from hypothesis import strategies as st
 
 from aeroflutter.cli import main
 
-EXAMPLES = int(os.environ.get("AEROFLUTTER_FUZZ_EXAMPLES", "150"))
+EXAMPLES = int(os.environ.get("AEROFLUTTER_FUZZ_EXAMPLES", "300"))
 FUZZ_MEMORY_LIMIT = "1G"  # cases estimated above this are refused (exit 2) in milliseconds
 BUILTIN = Path(__file__).resolve().parents[1] / "src" / "aeroflutter" / "cases" / "builtin"
 AGARD = BUILTIN / "agard445"
