@@ -17,7 +17,7 @@ from scipy.optimize import linear_sum_assignment
 
 from aeroflutter.aero.section_model import typical_section_system
 from aeroflutter.flutter import KOptions, PKOptions, solve_k, solve_pk
-from aeroflutter.flutter.pk import _ranked, _state_roots, pk_damping
+from aeroflutter.flutter.pk_roots import pk_damping, ranked_roots, state_roots
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.flutter.tracking import match_cost
 from aeroflutter.structure.section import FlapParameters, TypicalSection
@@ -70,8 +70,8 @@ def pk_loop(system: GeneralizedSystem, speeds: np.ndarray, tol: float = 1e-8) ->
         for j in range(n):
             w = w_prev[j]
             for _ in range(60):
-                p, _ = _state_roots(system, np.array([u]), np.array([w]))
-                root = p[0, _ranked(p, scale)[0, j]]
+                p, _ = state_roots(system, np.array([u]), np.array([w]))
+                root = p[0, ranked_roots(p, scale)[0, j]]
                 w_new = abs(root.imag)
                 if abs(w_new - w) * b / u <= tol * max(w_new * b / u, 1e-3):
                     break

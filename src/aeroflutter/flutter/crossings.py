@@ -19,13 +19,15 @@ from scipy.optimize import brentq
 
 from aeroflutter.flutter.result import Branch, FlutterPoint
 
-__all__ = ["Crossings", "DAMPING_NOISE", "find_crossings", "refine_root"]
+__all__ = ["DAMPING_NOISE", "Crossings", "Refiner", "find_crossings", "refine_root"]
 
 DAMPING_NOISE = 1e-9
 """|g| at or below which a sample counts as zero damping: no sign is read from it."""
 
-Refiner = Callable[[int, int], tuple[float, float, float] | None]
-"""``refine(branch, i)`` -> (speed, frequency, k) of the zero between samples i and i+1."""
+Refiner = Callable[[int, int], tuple[float, float, float] | None | Literal[False]]
+"""``refine(branch, i)`` -> (speed, frequency, k) of the zero between samples i and i+1;
+None when it cannot tell (the crossing is then interpolated), False when the damping jumps
+across zero there without passing through it (the branch changed root family)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,6 +89,13 @@ def find_crossings(
             rising = sign[m] > 0.0
             if m == i + 1:
                 located = refine(j, i) if refine is not None else None
+                if located is False:
+                    notes.append(
+                        f"{br.label}: the damping jumps across zero between U = "
+                        f"{br.speed[i]:.4g} and {br.speed[i + 1]:.4g} without passing through "
+                        "it (the branch changes root family there): no crossing"
+                    )
+                    continue
                 if located is None:
                     located = _interpolate(br, i)
             else:  # bracketed across samples at zero damping within noise

@@ -29,102 +29,36 @@ References
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from aeroflutter.errors import AeroflutterWarning
 from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
-from aeroflutter.flutter.crossings import find_crossings, refine_root
+from aeroflutter.flutter.crossings import Refiner, find_crossings, refine_root
 from aeroflutter.flutter.divergence import divergence_speed
+from aeroflutter.flutter.pk_families import missed_families
+from aeroflutter.flutter.pk_roots import (
+    OSCILLATORY,
+    PKOptions,
+    follow_root,
+    pk_damping,
+    ranked_roots,
+    state_roots,
+)
 from aeroflutter.flutter.result import Branch, FlutterResult, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.flutter.tracking import branch_label, track_branches
 
 __all__ = ["PKOptions", "pk_damping", "solve_pk"]
 
-_OSCILLATORY = 1e-9  # |Im p| / scale below which a root is non-oscillatory
-_K_FLOOR = 1e-8  # Q_I/k is evaluated at k >= this (its k -> 0 limit is finite)
 _STATIC_AFTER = 8  # iterations after which pairs cycling through a real root settle on it
+_FAMILY_JUMP = 0.3  # relative frequency jump between speeds that marks a change of family
+_ZERO_DAMPING = 1e-6  # |g| at a refined crossing above which it was a jump, not a zero
 
 
-@dataclass(frozen=True, slots=True)
-class PKOptions:
-    """Options of the p-k method.
-
-    Attributes
-    ----------
-    tolerance : float
-        Convergence on the reduced frequency, ``|k_new - k_old| <= tolerance * max(k, 1e-3)``.
-    max_iterations : int
-        Iterations per (speed, mode) pair before it is reported as not converged.
-    refine : bool
-        Locate each g = 0 crossing by Brent's method on U.
-    xtol : float
-        Relative tolerance in speed of the refinement.
-    """
-
-    tolerance: float = 1e-8
-    max_iterations: int = 60
-    refine: bool = True
-    xtol: float = 1e-10
-
-
-def _state_roots(
-    system: GeneralizedSystem,
-    speed: NDArray[np.float64],
-    omega: NDArray[np.float64],
-) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-    """Roots p (N, 2n) and displacement eigenvectors (N, n, 2n) of the state matrices."""
-    n = system.size
-    b = system.reference_semi_chord
-    k = omega * b / speed
-    q_inf = system.dynamic_pressure(speed)[:, None, None]
-    k_eval = np.maximum(k, _K_FLOOR)
-    Q = system.aero_matrices(k_eval)
-    aero_damping = Q.imag / k_eval[:, None, None] * (b / speed)[:, None, None]  # Q_I/omega
-    omega_floor = 1e-6 * max(float(system.natural_frequencies.max()), 1e-12)
-    structural = (
-        system.structural_damping * system.stiffness / np.maximum(omega, omega_floor)[:, None, None]
-    )
-    stiffness = system.stiffness - q_inf * Q.real
-    damping = system.damping + structural - q_inf * aero_damping
-    m_inv = np.linalg.inv(system.mass)
-    state = np.zeros((speed.size, 2 * n, 2 * n))
-    state[:, :n, n:] = np.eye(n)
-    state[:, n:, :n] = -m_inv @ stiffness
-    state[:, n:, n:] = -m_inv @ damping
-    p, vectors = np.linalg.eig(state)
-    return p, vectors[:, :n, :]
-
-
-def _ranked(p: NDArray[np.complex128], scale: float) -> NDArray[np.intp]:
-    """Per row, the indices of the n candidate roots ordered by frequency.
-
-    Candidates are the oscillatory roots with Im p > 0 and the least damped half of the
-    real roots (two real roots replace one complex pair); real roots rank first.
-    """
-    n = p.shape[1] // 2
-    real = np.abs(p.imag) <= _OSCILLATORY * scale
-    # real roots: key in (-2.5, -1.5), most unstable first; conjugates excluded
-    key = np.where(real, -2.0 - np.arctan(p.real) / np.pi, np.where(p.imag > 0, p.imag, np.inf))
-    order = np.argsort(key, axis=1)
-    n_real = real.sum(axis=1)
-    rank_in_real = np.cumsum(np.take_along_axis(real, order, axis=1), axis=1)
-    drop = np.take_along_axis(real, order, axis=1) & (rank_in_real > n_real[:, None] // 2)
-    sortable = np.where(drop, np.inf, np.take_along_axis(key, order, axis=1))
-    return np.take_along_axis(order, np.argsort(sortable, axis=1, kind="stable"), axis=1)[:, :n]
-
-
-def pk_damping(
-    p: NDArray[np.complex128], speed: NDArray[np.float64], b: float, scale: float
-) -> NDArray[np.float64]:
-    """Nastran's damping: ``2 Re p / Im p``, or ``2 Re(p) b / (U ln 2)`` for real roots."""
-    oscillatory = np.abs(p.imag) > _OSCILLATORY * scale
-    with np.errstate(divide="ignore", invalid="ignore"):
-        g = np.where(oscillatory, 2.0 * p.real / p.imag, 2.0 * p.real * b / (speed * np.log(2.0)))
-    return g
+DEFAULT_OPTIONS = PKOptions()
 
 
 def _settle_static(
@@ -140,10 +74,10 @@ def _settle_static(
     a complex one at their real/complex transition; return the pairs still active."""
     if active.size == 0:
         return active, 0
-    p, vec = _state_roots(system, u_pairs[active], np.zeros(active.size))
+    p, vec = state_roots(system, u_pairs[active], np.zeros(active.size))
     rows = np.arange(active.size)
-    chosen = _ranked(p, scale)[rows, mode[active]]
-    static = np.abs(p[rows, chosen].imag) <= _OSCILLATORY * scale
+    chosen = ranked_roots(p, scale)[rows, mode[active]]
+    static = np.abs(p[rows, chosen].imag) <= OSCILLATORY * scale
     roots[active[static]] = p[rows, chosen][static]
     vectors[active[static]] = vec[rows, :, chosen][static]
     return active[~static], active.size
@@ -170,15 +104,15 @@ def _converge_roots(
     h_prev = np.full(n_u * n, np.nan)
     iterations = eigen_solves = 0
     for it in range(options.max_iterations):
-        p, vec = _state_roots(system, u_pairs[active], omega[active])
+        p, vec = state_roots(system, u_pairs[active], omega[active])
         eigen_solves += active.size
         iterations += 1
         rows = np.arange(active.size)
-        chosen = _ranked(p, scale)[rows, mode[active]]
+        chosen = ranked_roots(p, scale)[rows, mode[active]]
         roots[active] = p[rows, chosen]
         vectors[active] = vec[rows, :, chosen]
         new_omega = np.abs(roots[active].imag)
-        static_now = new_omega <= _OSCILLATORY * scale
+        static_now = new_omega <= OSCILLATORY * scale
         went_static[active] |= static_now
         k_old = omega[active] * b / u_pairs[active]
         k_new = new_omega * b / u_pairs[active]
@@ -204,11 +138,54 @@ def _converge_roots(
     return roots, vectors, u_pairs[active], iterations, eigen_solves
 
 
+def _refiner(
+    system: GeneralizedSystem,
+    branches: tuple[Branch, ...],
+    branch_roots: list[NDArray[np.complex128]],
+    options: PKOptions,
+    scale: float,
+    counter: list[int],
+) -> Refiner:
+    """Brent's method on U for the zero of damping between samples i and i+1 of branch j,
+    each evaluation seeded by the roots interpolated between the two samples."""
+    b = system.reference_semi_chord
+
+    def refine(j: int, i: int) -> tuple[float, float, float] | None | Literal[False]:
+        speed = branches[j].speed
+        u0, u1 = speed[i], speed[i + 1]
+        p0, p1 = branch_roots[j][i], branch_roots[j][i + 1]
+
+        def root(u: float) -> complex:
+            t = (u - u0) / (u1 - u0)
+            return follow_root(system, u, complex(p0 + t * (p1 - p0)), options, scale, counter)
+
+        def damping(u: float) -> float:
+            return float(pk_damping(np.array([root(u)]), np.array([u]), b, scale)[0])
+
+        u_f = refine_root(damping, float(u0), float(u1), xtol=options.xtol * float(u1))
+        if u_f is None:
+            return None
+        p = root(u_f)
+        if abs(float(pk_damping(np.array([p]), np.array([u_f]), b, scale)[0])) > _ZERO_DAMPING:
+            return False  # Brent closed in on a jump between root families, not a zero
+        w = abs(p.imag)
+        return u_f, w, w * b / u_f
+
+    return refine
+
+
+def _changes_family(frequency: NDArray[np.float64]) -> bool:
+    """True when a branch's frequency jumps between samples (to or from a real root too):
+    its root family ended or another took its place."""
+    f0, f1 = frequency[:-1], frequency[1:]
+    return bool(np.any(np.abs(f1 - f0) > _FAMILY_JUMP * np.maximum(f0, f1)))
+
+
 def solve_pk(
     system: GeneralizedSystem,
     grid: NDArray[np.float64] | object,
     *,
-    options: PKOptions = PKOptions(),
+    options: PKOptions = DEFAULT_OPTIONS,
 ) -> FlutterResult:
     """p-k flutter solution over a grid of speeds.
 
@@ -263,57 +240,33 @@ def solve_pk(
         )
         for j in range(n)
     )
-    evaluations = [0]
-
-    def follow(u: float, seed: complex) -> complex:
-        """Converged root nearest to ``seed`` at speed ``u`` (continuity, not rank).
-
-        The fixed point omega = Im p(omega) is found by the secant method on
-        ``Im p(omega) - omega`` (plain iteration converges only linearly).
-        """
-        w = abs(seed.imag)
-        p_best = seed
-        w_prev = h_prev = None
-        for _ in range(options.max_iterations):
-            evaluations[0] += 1
-            p, _ = _state_roots(system, np.array([u]), np.array([w]))
-            p_best = complex(p[0, int(np.argmin(np.abs(p[0] - seed)))])
-            w_new = abs(p_best.imag)
-            if abs(w_new - w) * b / u <= options.tolerance * max(w_new * b / u, 1e-3):
-                break
-            if w_new <= _OSCILLATORY * scale and w > 0.0:  # a real root: settle at k = 0
-                w, w_prev = 0.0, None
-                continue
-            h = w_new - w
-            step = h
-            if w_prev is not None and h_prev is not None and h != h_prev:
-                secant = -h * (w - w_prev) / (h - h_prev)
-                if abs(secant) <= 4.0 * abs(h):  # safeguard: stay near the plain step
-                    step = secant
-            w_prev, h_prev = w, h
-            w = max(w + step, 0.0)
-        return p_best
-
-    def refine(j: int, i: int) -> tuple[float, float, float] | None:
-        u0, u1 = speed[i], speed[i + 1]
-        p0, p1 = roots[i, j], roots[i + 1, j]
-
-        def seed(u: float) -> complex:
-            t = (u - u0) / (u1 - u0)
-            return complex(p0 + t * (p1 - p0))
-
-        def damping(u: float) -> float:
-            p = follow(u, seed(u))
-            return float(pk_damping(np.array([p]), np.array([u]), b, scale)[0])
-
-        u_f = refine_root(damping, float(u0), float(u1), xtol=options.xtol * float(u1))
-        if u_f is None:
-            return None
-        p = follow(u_f, seed(u_f))
-        w = abs(p.imag)
-        return u_f, w, w * b / u_f
-
-    crossings = find_crossings(branches, refine=refine if options.refine else None)
+    counter = [0]
+    branch_roots = [roots[:, j] for j in range(n)]
+    crossings = find_crossings(
+        branches,
+        refine=_refiner(system, branches, branch_roots, options, scale, counter)
+        if options.refine
+        else None,
+    )
+    if any(_changes_family(br.frequency) for br in branches):
+        extra, extra_roots = missed_families(
+            system, speed, crossings.points, n + 1, options, scale, counter
+        )
+        if extra:
+            notes.append(
+                f"p-k: {len(extra)} root famil{'y' if len(extra) == 1 else 'ies'} that no "
+                "mode's branch follows (the p-k equation has more solutions than modes here) "
+                "added from the neutral points of the same equation, followed over U = "
+                + ", ".join(f"{br.speed[0]:.4g} .. {br.speed[-1]:.4g}" for br in extra)
+            )
+            branches = (*branches, *extra)
+            branch_roots += extra_roots
+            crossings = find_crossings(
+                branches,
+                refine=_refiner(system, branches, branch_roots, options, scale, counter)
+                if options.refine
+                else None,
+            )
     points = crossings.points
     notes.extend(crossings.notes)
     notes.extend(negligible_aero_note(aero_to_structure_ratio(system, speed=speed)))
@@ -329,8 +282,8 @@ def solve_pk(
         reference_semi_chord=b,
         warnings=tuple(notes),
         work=WorkCounters(
-            eigen_solves=eigen_solves + evaluations[0],
+            eigen_solves=eigen_solves + counter[0],
             iterations=iterations,
-            root_evaluations=evaluations[0],
+            root_evaluations=counter[0],
         ),
     )

@@ -1,0 +1,120 @@
+"""Root families of the p-k equation that no mode's branch follows.
+
+The p-k equation is nonlinear in the frequency (the aerodynamics depend on k), so at one
+speed it can have more solutions than there are modes: near divergence, for instance, the
+aerodynamic lag turns a complex pair into two real roots while an oscillatory solution
+lives on. Nastran's semantics follow n roots (mode j takes the j-th root by frequency), so
+a family can go unfollowed, and a flutter onset on it unseen, although the k-method and
+the determinant method find it: at zero damping the p-k root is ``p = i omega`` and the
+equation is theirs.
+
+When a branch changes family (its frequency jumps, or drops to a real root), the neutral
+points of the equation in the swept speed range are found by the k-method's eigen-solve,
+and from each one that no p-k crossing matches a new branch is followed by continuity
+across the speed grid, so that the p-k crossings themselves are found on it.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from aeroflutter.flutter.kmethod import solve_k
+from aeroflutter.flutter.pk_roots import PKOptions, follow_root, pk_damping, state_roots
+from aeroflutter.flutter.result import Branch, FlutterPoint
+from aeroflutter.flutter.system import GeneralizedSystem
+from aeroflutter.flutter.tracking import branch_label
+
+__all__ = ["missed_families"]
+
+_SAME_POINT = 1e-4  # relative speed within which a neutral point is a known p-k crossing
+_CONTINUITY = 0.3  # relative change of a root between speeds that ends a followed family
+_K_SAMPLES = 400
+
+
+def _neutral_points(
+    system: GeneralizedSystem, speed: NDArray[np.float64], frequencies: NDArray[np.float64]
+) -> tuple[FlutterPoint, ...]:
+    """Zero crossings of the k-method's damping whose speed lies in the sweep."""
+    b = system.reference_semi_chord
+    omega = frequencies[frequencies > 0.0]
+    k_lo = max(1e-4, 0.5 * float(omega.min()) * b / float(speed[-1]))
+    k_hi = min(100.0, 2.0 * float(omega.max()) * b / float(speed[0]))
+    if not k_hi > k_lo:
+        return ()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = solve_k(system, np.geomspace(k_lo, k_hi, _K_SAMPLES))
+    return tuple(p for p in result.flutter_points if speed[0] <= p.speed <= speed[-1])
+
+
+def _follow_family(
+    system: GeneralizedSystem,
+    speed: NDArray[np.float64],
+    start: FlutterPoint,
+    options: PKOptions,
+    scale: float,
+    counter: list[int],
+) -> tuple[slice, NDArray[np.complex128]]:
+    """The family through the neutral point ``start``, followed up and down the grid."""
+    first = int(np.searchsorted(speed, start.speed))
+    roots: dict[int, complex] = {}
+    for indices in (range(first, speed.size), range(first - 1, -1, -1)):
+        seed = complex(0.0, start.frequency)
+        for i in indices:
+            p = follow_root(system, float(speed[i]), seed, options, scale, counter)
+            if abs(p - seed) > _CONTINUITY * max(abs(seed), 1e-12 * scale):
+                break
+            roots[i] = seed = p
+    lo, hi = min(roots, default=first), max(roots, default=first - 1) + 1
+    return slice(lo, hi), np.array([roots[i] for i in range(lo, hi)], dtype=complex)
+
+
+def _passes_through(branch: Branch, point: FlutterPoint) -> bool:
+    """True when ``branch`` is at the point's frequency (within 2 %) at its speed."""
+    if not branch.speed[0] <= point.speed <= branch.speed[-1]:
+        return False
+    frequency = float(np.interp(point.speed, branch.speed, branch.frequency))
+    return abs(frequency - point.frequency) <= 0.02 * point.frequency
+
+
+def missed_families(
+    system: GeneralizedSystem,
+    speed: NDArray[np.float64],
+    found: Sequence[FlutterPoint],
+    first_number: int,
+    options: PKOptions,
+    scale: float,
+    counter: list[int],
+) -> tuple[tuple[Branch, ...], list[NDArray[np.complex128]]]:
+    """Branches of the root families through neutral points that ``found`` lacks.
+
+    Returns the new branches (numbered from ``first_number``) and their roots. Systems
+    with viscous damping are left as they are (the k-method's equation does not hold).
+    """
+    if np.any(system.damping != 0.0):
+        return (), []
+    b = system.reference_semi_chord
+    frequencies = np.concatenate([system.natural_frequencies, [p.frequency for p in found]])
+    branches: list[Branch] = []
+    roots_of: list[NDArray[np.complex128]] = []
+    for point in _neutral_points(system, speed, frequencies):
+        known = any(abs(p.speed - point.speed) <= _SAME_POINT * point.speed for p in found)
+        if known or any(_passes_through(br, point) for br in branches):
+            continue  # a p-k crossing already, or on a family just added
+        span, roots = _follow_family(system, speed, point, options, scale, counter)
+        if roots.size < 2:
+            continue
+        u = speed[span]
+        p_at, vectors = state_roots(system, np.array([point.speed]), np.array([point.frequency]))
+        nearest = int(np.argmin(np.abs(p_at[0] - 1j * point.frequency)))
+        label = branch_label(
+            first_number + len(branches), vectors[0, :, nearest], system.mass, system.dof_labels
+        ).replace("mode", "family", 1)
+        freq = np.abs(roots.imag)
+        branches.append(Branch(label, u, pk_damping(roots, u, b, scale), freq, freq * b / u))
+        roots_of.append(roots)
+    return tuple(branches), roots_of
