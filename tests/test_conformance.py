@@ -117,3 +117,32 @@ def test_negative_structural_damping_is_refused(fung_system):
             density=fung_system.density,
             structural_damping=-0.03,
         )
+
+
+# Sections near divergence where the p-k equation has a third root family: the bending
+# branch turns into a real root, while an oscillatory family born beside it flutters.
+# Nastran's semantics (mode j = j-th root by frequency) follow only two families; the
+# onsets on the third (k-method and determinant: 7.181986 and 4.733233) were missed by
+# p-k, which reported 7.314 and 5.322, until the missed families were added.
+THIRD_FAMILY = [
+    ((0.355473, 0.428522, 0.287872, 132.4816, 0.349203, 1.871910), 7.181986),
+    ((0.438005, 0.414289, 0.227811, 96.43028, 0.540415, 1.729434), 4.733233),
+]
+
+
+@pytest.mark.parametrize(("parameters", "speed"), THIRD_FAMILY)
+def test_pk_finds_onsets_on_a_family_no_mode_follows(parameters, speed):
+    from aeroflutter.aero.section_model import typical_section_system
+    from aeroflutter.structure.section import TypicalSection
+
+    system = typical_section_system(TypicalSection(1.0, *parameters))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AeroflutterWarning)
+        k = solve(system, np.geomspace(0.01, 2.0, 500), method="k").critical
+        det = solve(system, np.geomspace(0.01, 2.0, 500), method="determinant").critical
+        for grid in (np.linspace(1.0, 12.0, 100), np.linspace(2.0, 9.0, 30)):
+            pk = solve(system, grid, method="pk")
+            assert pk.critical is not None
+            assert abs(pk.critical.speed - k.speed) <= 1e-6 * k.speed
+            assert any("root family" in w for w in pk.warnings)
+    assert abs(k.speed - speed) <= 1e-5 * speed and abs(det.speed - speed) <= 1e-5 * speed

@@ -174,11 +174,12 @@ def _refiner(
     return refine
 
 
-def _changes_family(frequency: NDArray[np.float64]) -> bool:
-    """True when a branch's frequency jumps between samples (to or from a real root too):
-    its root family ended or another took its place."""
-    f0, f1 = frequency[:-1], frequency[1:]
-    return bool(np.any(np.abs(f1 - f0) > _FAMILY_JUMP * np.maximum(f0, f1)))
+def _changes_family(branch: Branch, below: float) -> bool:
+    """True when the branch's frequency jumps between samples (to or from a real root too)
+    at a speed below ``below``: its root family ended there or another took its place."""
+    f0, f1 = branch.frequency[:-1], branch.frequency[1:]
+    jump = np.abs(f1 - f0) > _FAMILY_JUMP * np.maximum(f0, f1)
+    return bool(np.any(jump & (branch.speed[:-1] < below)))
 
 
 def solve_pk(
@@ -248,7 +249,9 @@ def solve_pk(
         if options.refine
         else None,
     )
-    if any(_changes_family(br.frequency) for br in branches):
+    onsets = [p.speed for p in crossings.points if p.kind == "onset"]
+    critical = min(onsets, default=float(speed[-1]))
+    if any(_changes_family(br, critical) for br in branches):  # a family may go unfollowed
         extra, extra_roots = missed_families(
             system, speed, crossings.points, n + 1, options, scale, counter
         )

@@ -8,8 +8,9 @@ a family can go unfollowed, and a flutter onset on it unseen, although the k-met
 the determinant method find it: at zero damping the p-k root is ``p = i omega`` and the
 equation is theirs.
 
-When a branch changes family (its frequency jumps, or drops to a real root), the neutral
-points of the equation in the swept speed range are found by the k-method's eigen-solve,
+When a branch changes family (its frequency jumps, or drops to a real root) below the
+first p-k onset, the neutral points of the equation in the swept speed range are found by
+the k-method's eigen-solve,
 and from each one that no p-k crossing matches a new branch is followed by continuity
 across the speed grid, so that the p-k crossings themselves are found on it.
 """
