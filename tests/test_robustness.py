@@ -211,3 +211,17 @@ def test_doublet_lattice_table_is_extended_not_clamped():
         system.aero(np.array([0.5]), 0.5)
     with pytest.raises(ValueError, match="above the limit"):
         system.aero_matrices(np.array([5000.0]))
+
+
+def test_a_closed_pipe_ends_quietly():
+    """``aeroflutter run CASE --json | head -c 0``: no BrokenPipeError traceback, exit 0."""
+    import subprocess
+    import sys
+
+    command = [sys.executable, "-m", "aeroflutter.cli", "run", str(BUILTIN / "fung_2dof.toml")]
+    child = subprocess.Popen([*command, "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert child.stdout is not None and child.stderr is not None
+    child.stdout.close()  # the reader is gone before the program writes
+    err = child.stderr.read().decode()
+    assert child.wait(timeout=120) == 0
+    assert "Traceback" not in err and "BrokenPipe" not in err
