@@ -116,12 +116,12 @@ def structure_memory(case: Any) -> list[MemoryNeed]:
         dofs = 6.0 * opts.elements
         modes = 2 * wanted + 6
         needs.append(
-            MemoryNeed("beam eigenproblem", "structure.elements", _BYTES * dofs * (250 + 4 * modes))
+            MemoryNeed("beam eigenproblem", "structure.elements", _BYTES * dofs * (400 + 4 * modes))
         )
     elif opts.method == "lumped-mass":
         n = 2.0 * opts.elements
         needs.append(
-            MemoryNeed("concentrated-mass eigenproblem", "structure.elements", _BYTES * 8.0 * n * n)
+            MemoryNeed("concentrated-mass eigenproblem", "structure.elements", _BYTES * 24.0 * n * n)
         )
     elif opts.method == "analytic":
         nodes = opts.elements + 1.0
@@ -132,7 +132,7 @@ def structure_memory(case: Any) -> list[MemoryNeed]:
         )
     if case.aero.model == "dlm":
         boxes = float(case.aero.chordwise_boxes * case.aero.spanwise_boxes)
-        per_k = 16.0 * boxes * boxes * _LAPACK_FACTOR + 64e6
+        per_k = 16.0 * boxes * boxes * 2.0 * _LAPACK_FACTOR + 128e6
         needs.append(MemoryNeed("doublet-lattice influence matrix", "aero.spanwise_boxes", per_k))
     return needs
 
@@ -142,7 +142,7 @@ def solver_memory(system: GeneralizedSystem, method: str, grid: KGrid | SpeedGri
     n = float(system.size)
     if isinstance(grid, SpeedGrid):
         pairs = grid.speed.size * n
-        return MemoryNeed("p-k iteration", "solver.speed", 48.0 * pairs * (2.0 * n) ** 2)
+        return MemoryNeed("p-k iteration", "solver.speed", 80.0 * pairs * (2.0 * n) ** 2)
     count = float(grid.reduced_frequency.size)
     return MemoryNeed(f"{method} sweep", "solver.reduced_frequency", 16.0 * 10.0 * count * n * n)
 
