@@ -121,7 +121,9 @@ def structure_memory(case: Any) -> list[MemoryNeed]:
     elif opts.method == "lumped-mass":
         n = 2.0 * opts.elements
         needs.append(
-            MemoryNeed("concentrated-mass eigenproblem", "structure.elements", _BYTES * 24.0 * n * n)
+            MemoryNeed(
+                "concentrated-mass eigenproblem", "structure.elements", _BYTES * 24.0 * n * n
+            )
         )
     elif opts.method == "analytic":
         nodes = opts.elements + 1.0
