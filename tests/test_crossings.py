@@ -45,3 +45,9 @@ def test_unstable_from_the_start_is_noted():
     crossings = find_crossings([_branch([1, 2, 3], [0.1, 0.2, 0.3])])
     assert crossings.points == ()
     assert any("from the start of the sweep" in note for note in crossings.notes)
+
+
+def test_zero_damping_at_the_end_of_the_sweep_is_noted_not_a_crossing():
+    crossings = find_crossings([_branch([1, 2, 3, 4], [-0.2, -0.1, 0.0, 0.0])])
+    assert crossings.points == ()
+    assert any("end of the sweep" in note for note in crossings.notes)

@@ -81,6 +81,13 @@ def find_crossings(
                 f"{br.label} is unstable (g = {g[first]:.3g}) from the start of the sweep "
                 f"(U = {br.speed[0]:.4g}); flutter may lie below the swept range"
             )
+        tail = sign[int(nonzero[-1]) + 1 :] if nonzero.size else sign[:0]
+        if tail.size and np.all(tail == 0.0) and sign[nonzero[-1]] < 0.0:
+            notes.append(
+                f"{br.label}: damping reaches zero within {DAMPING_NOISE:g} at the end of the "
+                f"sweep (U = {br.speed[int(nonzero[-1]) + 1]:.4g}) without changing sign; "
+                "flutter may lie just beyond the swept range"
+            )
         change = nonzero[:-1][sign[nonzero[:-1]] != sign[nonzero[1:]]]
         after = nonzero[1:][sign[nonzero[:-1]] != sign[nonzero[1:]]]
         found: list[tuple[int, FlutterPoint]] = []
