@@ -57,6 +57,11 @@ ODD_NUMBERS = st.sampled_from(
         -1.0,
         2.5,
         1e6,
+        1e12,  # within the schema's bounds, but far from the other numbers of the case
+        1e-12,
+        1e19,
+        -1e19,
+        1e-19,
     ]
 )
 ODD_VALUES = st.one_of(

@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.aero.dlm_case import dlm_wing_system
+from aeroflutter.aero.dlm_case import dlm_wing_system, wing_planform
+from aeroflutter.aero.dlm_model import ReducedFrequencyRangeError
 from aeroflutter.aero.section_model import typical_section_system
 from aeroflutter.aero.strip import StripOptions, strip_system
 from aeroflutter.cases.common import KGrid, SolverTable, SpeedGrid
@@ -172,13 +173,39 @@ def run_case(case: Any, *, method: str | None = None, memory_limit: int | None =
         options = KOptions()
     else:
         options = DeterminantOptions()
-    result = solve(system, grid, method=name, options=options)
-    notes = unused_input_notes(case)
+    try:
+        result = solve(system, grid, method=name, options=options)
+    except ReducedFrequencyRangeError as error:
+        field = "solver.speed" if name == "pk" else "solver.reduced_frequency"
+        raise CaseError(field, str(error)) from None
+    notes = unused_input_notes(case) + lattice_resolution_notes(case, result)
     for note in notes:
         warnings.warn(note, AeroflutterWarning, stacklevel=2)
     if notes:
         result = replace(result, warnings=(*notes, *result.warnings))
     return Analysis(case, system, result)
+
+
+LATTICE_RESOLUTION = 0.5
+"""Largest ``k dx / b_ref`` (box chord dx) at which a doublet lattice resolves the wave
+(Rodden's guideline dx < 0.08 U / f, i.e. k dx / b < 2 pi 0.08)."""
+
+
+def lattice_resolution_notes(case: Any, result: FlutterResult) -> list[str]:
+    """A warning when a flutter onset lies at a k the doublet lattice cannot resolve."""
+    if not isinstance(case, WingCase) or case.aero.model != "dlm" or result.critical is None:
+        return []
+    planform = wing_planform(case)
+    box = max(planform.root_chord, planform.tip_chord) / case.aero.chordwise_boxes
+    k_limit = LATTICE_RESOLUTION * result.reference_semi_chord / box
+    k = result.critical.reduced_frequency
+    if k <= k_limit:
+        return []
+    return [
+        f"the flutter onset is at k = {k:.4g}, above what {case.aero.chordwise_boxes} "
+        f"chordwise boxes resolve (k dx / b_ref <= {LATTICE_RESOLUTION:g}, k <= {k_limit:.3g}): "
+        "use more chordwise boxes"
+    ]
 
 
 def unused_input_notes(case: Any) -> list[str]:

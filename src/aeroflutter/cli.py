@@ -8,7 +8,6 @@ failure.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import traceback
@@ -19,7 +18,8 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from aeroflutter.errors import AeroflutterWarning, CaseError
+from aeroflutter.errors import AeroflutterWarning, CaseError, NumericalRangeError
+from aeroflutter.report.json_text import strict_json
 from aeroflutter.report.output_folder import check_output_folder, staged_output
 from aeroflutter.resources import MEMORY_LIMIT_VARIABLE, check_memory, memory_limit
 
@@ -196,22 +196,6 @@ def _print_modes(data: dict[str, Any], as_json: bool) -> int:
     return EXIT_OK
 
 
-def _finite(value: Any) -> Any:
-    """``value`` with every non-finite float replaced by None (JSON null)."""
-    if isinstance(value, float):
-        return value if np.isfinite(value) else None
-    if isinstance(value, dict):
-        return {key: _finite(item) for key, item in value.items()}
-    if isinstance(value, list | tuple):
-        return [_finite(item) for item in value]
-    return value
-
-
-def strict_json(data: dict[str, Any]) -> str:
-    """Standard JSON: a non-finite number becomes null (never NaN or Infinity)."""
-    return json.dumps(_finite(data), indent=2, allow_nan=False)
-
-
 def _emit(text: str) -> None:
     """Print to stdout; a reader that closed the pipe (``| head``) is not an error."""
     try:
@@ -249,6 +233,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             return handlers[args.command](args)
     except CaseError as error:
         print(f"aeroflutter: error: {error}", file=sys.stderr)
+        return EXIT_INPUT
+    except (NumericalRangeError, np.linalg.LinAlgError) as error:
+        print(
+            f"aeroflutter: error: the case cannot be solved in floating point ({error}); "
+            "its numbers are each within bounds but too far apart together: check the "
+            "magnitudes and units of the inputs",
+            file=sys.stderr,
+        )
         return EXIT_INPUT
     except MemoryError:
         print(

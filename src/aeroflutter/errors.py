@@ -9,7 +9,7 @@ ambiguous branch match, no flutter in range); solvers also record it in
 
 from __future__ import annotations
 
-__all__ = ["MAGNITUDE_LIMIT", "AeroflutterWarning", "CaseError"]
+__all__ = ["MAGNITUDE_LIMIT", "AeroflutterWarning", "CaseError", "NumericalRangeError"]
 
 MAGNITUDE_LIMIT = 1e20
 """Every number of a case is 0 or of magnitude in [1/MAGNITUDE_LIMIT, MAGNITUDE_LIMIT].
@@ -34,6 +34,12 @@ class CaseError(ValueError):
         self.field = field
         self.message = message
         super().__init__(f"{field}: {message}" if field else message)
+
+
+class NumericalRangeError(ValueError):
+    """A model or system became non-finite or singular: the case's numbers are too far
+    apart for floating point (each within its bounds, their combination not). The CLI
+    reports it as invalid input (exit 2)."""
 
 
 class AeroflutterWarning(UserWarning):

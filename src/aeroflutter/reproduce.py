@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import tomllib
 from collections.abc import Callable
 from importlib import resources
@@ -16,6 +15,7 @@ from aeroflutter.analysis import Analysis, run_case
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.report.document import ComparisonRow, ReportSection, write_report
 from aeroflutter.report.json_output import analysis_to_json
+from aeroflutter.report.json_text import strict_json
 from aeroflutter.report.plots import plot_vg_vf
 
 __all__ = ["builtin_case", "chapter2_sections", "reproduce"]
@@ -179,7 +179,7 @@ def reproduce(out: Path, *, progress: Progress = print) -> list[ComparisonRow]:
         sections += more
         results.update(res)
     write_report(out, "aeroflutter: the thesis reproduced", sections)
-    (out / "results.json").write_text(json.dumps(results, indent=2), encoding="utf-8")
+    (out / "results.json").write_text(strict_json(results), encoding="utf-8")
     return [row for s in sections for row in s.rows]
 
 

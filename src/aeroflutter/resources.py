@@ -26,6 +26,7 @@ __all__ = [
     "check_memory",
     "memory_limit",
     "parse_size",
+    "aero_table_memory",
     "spline_memory",
 ]
 
@@ -101,3 +102,10 @@ def spline_memory(points: int, boxes: int) -> MemoryNeed:
     """The infinite-plate spline: its (points + 3)^2 system and the box matrices."""
     size = 8.0 * ((points + 3.0) ** 2 * 3.0 + 8.0 * points * boxes)
     return MemoryNeed("plate spline", "structure.shapes_file", size)
+
+
+def aero_table_memory(modes: int, boxes: int, table_size: int = 60) -> MemoryNeed:
+    """The doublet lattice's Qhh table on ``modes`` modes (with its splines and the
+    per-block normalwash and pressure arrays) before it is built."""
+    size = 16.0 * (10.0 * table_size * modes * modes + 12.0 * boxes * modes)
+    return MemoryNeed("doublet-lattice Qhh table", "structure.modes_file", size)

@@ -11,7 +11,7 @@ from aeroflutter.aero.strip import interpolate_beam_shapes, numbered_mode_labels
 from aeroflutter.cases.wing import Planform, WingCase
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
-from aeroflutter.resources import check_memory, spline_memory
+from aeroflutter.resources import aero_table_memory, check_memory, spline_memory
 from aeroflutter.structure import compute_modes
 from aeroflutter.structure.modal_data import read_modal_data
 
@@ -60,7 +60,14 @@ def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> Gener
             raise CaseError("structure.modes_file", 'method = "modal" needs both data files')
         data = read_modal_data(modes_file, shapes_file)
         if memory_limit is not None:
-            check_memory([spline_memory(data.points.shape[0], grid.area.size)], memory_limit)
+            boxes = grid.area.size
+            check_memory(
+                [
+                    spline_memory(data.points.shape[0], boxes),
+                    aero_table_memory(data.frequency.size, boxes),
+                ],
+                memory_limit,
+            )
         g_load, _ = plate_spline(data.points, load)
         g_recv, gx_recv = plate_spline(data.points, receiving)
         modes = BoxModes(

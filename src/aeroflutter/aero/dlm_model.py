@@ -25,7 +25,13 @@ from scipy.interpolate import CubicSpline
 from aeroflutter.aero.dlm import PanelGrid, dlm_aic
 from aeroflutter.flutter.system import GeneralizedSystem
 
-__all__ = ["BoxModes", "DLMOptions", "dlm_system", "generalized_aero_table"]
+__all__ = [
+    "BoxModes",
+    "DLMOptions",
+    "ReducedFrequencyRangeError",
+    "dlm_system",
+    "generalized_aero_table",
+]
 
 # k = 0 and 24 values from 0.001 to 4, logarithmically spaced: going to 40 values moves
 # the AGARD 445.6 (M = 0.901) and tapered-beam flutter speeds by less than 1e-6
@@ -95,6 +101,10 @@ def generalized_aero_table(
     return out
 
 
+class ReducedFrequencyRangeError(ValueError):
+    """A solver asked for the aerodynamics above :data:`K_EXTENSION_LIMIT`."""
+
+
 K_EXTENSION_LIMIT = 1000.0
 """Largest reduced frequency the Qhh table is extended to; a solver asking for more stops."""
 
@@ -140,7 +150,7 @@ class _QhhTable:
 
     def _extend(self, k_needed: float) -> None:
         if not k_needed <= K_EXTENSION_LIMIT:
-            raise ValueError(
+            raise ReducedFrequencyRangeError(
                 f"the solver needs the doublet-lattice aerodynamics at k = {k_needed:.4g}, "
                 f"above the limit {K_EXTENSION_LIMIT:g} of the Qhh table "
                 f"(k = {self.k[0]:g} .. {self.k[-1]:.4g}); raise the lowest speed of the sweep"

@@ -146,7 +146,8 @@ def _interpolate(br: Branch, i: int) -> tuple[float, float, float]:
 def refine_root(
     func: Callable[[float], float], lo: float, hi: float, *, xtol: float
 ) -> float | None:
-    """A root of ``func`` in [lo, hi] by Brent's method, or None without a sign change."""
+    """A root of ``func`` in [lo, hi] by Brent's method, or None without a sign change or
+    when ``func`` turns non-finite inside the bracket (the caller falls back)."""
     f_lo, f_hi = func(lo), func(hi)
     if not (np.isfinite(f_lo) and np.isfinite(f_hi)) or f_lo * f_hi > 0.0:
         return None
@@ -154,4 +155,18 @@ def refine_root(
         return lo
     if f_hi == 0.0:
         return hi
-    return float(brentq(func, lo, hi, xtol=xtol, rtol=1e-12, maxiter=100))
+
+    def finite(x: float) -> float:
+        value = func(x)
+        if not np.isfinite(value):
+            raise _NonFinite
+        return value
+
+    try:
+        return float(brentq(finite, lo, hi, xtol=xtol, rtol=1e-12, maxiter=100))
+    except (_NonFinite, RuntimeError):  # RuntimeError: no convergence in maxiter
+        return None
+
+
+class _NonFinite(Exception):
+    """Raised inside :func:`refine_root` to stop Brent's method at a non-finite value."""

@@ -34,6 +34,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
+from aeroflutter.errors import NumericalRangeError
 from aeroflutter.flutter.result import readonly_array
 
 __all__ = ["AeroOperator", "GeneralizedSystem"]
@@ -90,11 +91,11 @@ class GeneralizedSystem:
             if mat.shape != (n, n):
                 raise ValueError(f"{name} must be square ({n}, {n}), got {mat.shape}")
             if not np.all(np.isfinite(mat)):
-                raise ValueError(f"{name} has non-finite entries")
+                raise NumericalRangeError(f"{name} has non-finite entries")
             if not np.allclose(mat, mat.T, rtol=1e-10, atol=1e-12 * np.abs(mat).max()):
                 raise ValueError(f"{name} must be symmetric")
         if np.any(np.linalg.eigvalsh(m) <= 0.0):
-            raise ValueError("mass must be positive definite")
+            raise NumericalRangeError("mass must be positive definite")
         if self.reference_semi_chord <= 0.0 or not np.isfinite(self.reference_semi_chord):
             raise ValueError("reference_semi_chord must be positive")
         if self.density <= 0.0 or not np.isfinite(self.density):
@@ -108,7 +109,9 @@ class GeneralizedSystem:
             raise ValueError(f"mach must be in [0, 1), got {self.mach!r}")
         q = np.asarray(self.aero(np.array([0.0, 0.5]), self.mach))
         if q.shape != (2, n, n) or not np.all(np.isfinite(q)):
-            raise ValueError(f"aero(k, mach) must return finite (n_k, {n}, {n}) arrays")
+            if q.shape == (2, n, n):
+                raise NumericalRangeError("aero(k, mach) returned non-finite values")
+            raise ValueError(f"aero(k, mach) must return (n_k, {n}, {n}) arrays")
         labels = self.dof_labels or tuple(f"q{i + 1}" for i in range(n))
         if len(labels) != n:
             raise ValueError(f"dof_labels must have {n} entries")

@@ -14,9 +14,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
+import stat
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -28,6 +30,7 @@ from aeroflutter.errors import CaseError
 __all__ = ["MANIFEST", "check_output_folder", "staged_output"]
 
 MANIFEST = ".aeroflutter-manifest.json"
+_MANIFEST_LIMIT = 1 << 20
 _FIELD = "--out"
 
 
@@ -54,19 +57,57 @@ def check_output_folder(out: Path) -> None:
         raise CaseError(_FIELD, f"{base} is not a folder, so {out} cannot be created in it")
     if not os.access(base, os.W_OK | os.X_OK):
         raise CaseError(_FIELD, f"{base} is not writable")
+    try:  # a probe: the staging folder must be possible there
+        tempfile.TemporaryDirectory(prefix=".aeroflutter-probe-", dir=base).cleanup()
+    except OSError as error:
+        raise CaseError(_FIELD, f"cannot write in {base}: {error.strerror}") from None
+    _check_manifest_slot(out)
+    try:
+        name_max = os.pathconf(base, "PC_NAME_MAX")
+    except (AttributeError, OSError, ValueError):
+        name_max = 255
+    for part in out.relative_to(base).parts:
+        if len(os.fsencode(part)) > name_max:
+            raise CaseError(_FIELD, f"the folder name {part[:40]}... is longer than {name_max}")
+
+
+def _regular_file(path: Path) -> bool:
+    """True for a regular file that is not a symbolic link (nothing is opened)."""
+    try:
+        return stat.S_ISREG(path.lstat().st_mode)
+    except OSError:
+        return False
+
+
+def _check_manifest_slot(out: Path) -> None:
+    """Refuse a manifest name taken by a link, a folder or a special file."""
+    path = out / MANIFEST
+    if (path.exists() or path.is_symlink()) and not _regular_file(path):
+        raise CaseError(
+            _FIELD,
+            f"{path} is in the way: it is not aeroflutter's manifest (a link, a folder or a "
+            "special file); move it, or choose another output folder",
+        )
 
 
 def _read_manifest(out: Path) -> dict[str, dict[str, int]]:
-    """The files an earlier run wrote into ``out``: name -> {"size", "mtime_ns"}."""
+    """The files an earlier run wrote into ``out``: name -> {"size", "mtime_ns"}.
+
+    Only a regular file (not a link, a folder or a FIFO) is read; anything else, or a
+    file that is not a manifest, counts as no manifest.
+    """
+    path = out / MANIFEST
+    if not _regular_file(path) or path.lstat().st_size > _MANIFEST_LIMIT:
+        return {}
     try:
-        data = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
+        data = json.loads(path.read_text(encoding="utf-8"))
         files = data["files"]
         return {
             str(name): {"size": int(entry["size"]), "mtime_ns": int(entry["mtime_ns"])}
             for name, entry in files.items()
             if _plain_name(str(name))
         }
-    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):  # not a manifest
         return {}
 
 
@@ -91,6 +132,8 @@ def _unchanged(target: Path, entry: dict[str, int]) -> bool:
 def _commit(stage: Path, out: Path) -> None:
     previous = _read_manifest(out) if out.is_dir() else {}
     names = sorted(p.name for p in stage.iterdir())
+    manifest_path = out / MANIFEST
+    _check_manifest_slot(out)
     for name in names:  # check everything before moving anything
         target = out / name
         if not (target.exists() or target.is_symlink()):
@@ -101,7 +144,7 @@ def _commit(stage: Path, out: Path) -> None:
                 f"{target} is in the way: it was not written by aeroflutter (or was changed "
                 f"since); move it, or choose another output folder",
             )
-    out.mkdir(parents=True, exist_ok=True)
+    _make_folder(out)
     written: dict[str, Any] = {}
     for name in names:
         target = out / name
@@ -113,7 +156,27 @@ def _commit(stage: Path, out: Path) -> None:
         if name not in written and _unchanged(target, entry):
             target.unlink()
     manifest = {"written_by": "aeroflutter", "files": written}
-    (out / MANIFEST).write_text(json.dumps(manifest, indent=1), encoding="utf-8")
+    staged = stage / MANIFEST  # written beside the outputs, then moved: never through a link
+    staged.write_text(json.dumps(manifest, indent=1), encoding="utf-8")
+    staged.replace(manifest_path)
+
+
+def _make_folder(out: Path) -> None:
+    """Create ``out`` and its missing parents; on failure remove those it made.
+
+    Raises
+    ------
+    CaseError
+        When the folder cannot be created (a name too long, a read-only file system).
+    """
+    missing = [p for p in (out, *out.parents) if not (p.exists() or p.is_symlink())]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        for folder in missing:  # deepest first
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+        raise CaseError(_FIELD, f"cannot create {out}: {error.strerror}") from None
 
 
 @contextmanager
@@ -131,7 +194,12 @@ def staged_output(out_dir: Path) -> Iterator[Path]:
     """
     out_dir = Path(out_dir).absolute()
     check_output_folder(out_dir)
-    stage = Path(tempfile.mkdtemp(prefix=".aeroflutter-stage-", dir=_existing_ancestor(out_dir)))
+    try:
+        stage = Path(
+            tempfile.mkdtemp(prefix=".aeroflutter-stage-", dir=_existing_ancestor(out_dir))
+        )
+    except OSError as error:
+        raise CaseError(_FIELD, f"cannot write in {_existing_ancestor(out_dir)}: {error}") from None
     try:
         yield stage
         _commit(stage, out_dir)

@@ -20,7 +20,13 @@ from numpy.typing import NDArray
 from aeroflutter.errors import MAGNITUDE_LIMIT, CaseError
 from aeroflutter.files import read_text_file
 
-__all__ = ["DATA_FILE_LIMIT", "ModalData", "check_spline_points", "read_modal_data"]
+__all__ = [
+    "DATA_FILE_LIMIT",
+    "MODES_LIMIT",
+    "ModalData",
+    "check_spline_points",
+    "read_modal_data",
+]
 
 _MASS_COLUMNS = ("generalized_mass", "generalized_mass_kg")
 
@@ -70,6 +76,8 @@ class ModalData:
 
 DATA_FILE_LIMIT = 16 << 20
 """Largest modal data file read, in bytes."""
+MODES_LIMIT = 500
+"""Most modes a modes file may list."""
 
 
 def _rows(path: Path, field: str) -> list[dict[str, str]]:
@@ -138,6 +146,12 @@ def read_modal_data(modes_file: Path, shapes_file: Path, *, modes: int | None = 
     mass = np.array([_number(r, mass_key, "structure.modes_file", modes_file) for r in mode_rows])
     if np.any(freq_hz <= 0.0) or np.any(mass <= 0.0):
         raise CaseError("structure.modes_file", "frequencies and generalized masses must be > 0")
+    if len(mode_rows) > MODES_LIMIT:
+        raise CaseError(
+            "structure.modes_file",
+            f"{modes_file.name} lists {len(mode_rows)} modes; at most {MODES_LIMIT} are taken "
+            "(a flutter model needs the lowest few dozen)",
+        )
     count = len(mode_rows) if modes is None else modes
     if not 1 <= count <= len(mode_rows):
         raise CaseError(

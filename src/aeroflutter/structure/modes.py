@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from aeroflutter.errors import NumericalRangeError
+
 __all__ = [
     "DOF_LABELS",
     "MODE_FAMILIES",
@@ -94,7 +96,7 @@ class Modes:
                 "Modes: inconsistent shapes of frequency, shapes, generalized_mass and energy_share"
             )
         if not (np.all(np.isfinite(self.frequency)) and np.all(self.frequency > 0)):
-            raise ValueError("Modes: frequencies must be finite and positive")
+            raise NumericalRangeError("Modes: frequencies must be finite and positive")
 
     @property
     def frequency_hz(self) -> FloatArray:
