@@ -225,3 +225,46 @@ def test_a_closed_pipe_ends_quietly():
     err = child.stderr.read().decode()
     assert child.wait(timeout=120) == 0
     assert "Traceback" not in err and "BrokenPipe" not in err
+
+
+def test_manifest_name_taken_by_a_link_or_a_folder_is_never_written_through(tmp_path, capsys):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious\n")
+    linked, folder = tmp_path / "linked", tmp_path / "folder"
+    linked.mkdir()
+    (linked / MANIFEST).symlink_to(victim)
+    (folder / MANIFEST).mkdir(parents=True)
+    case = _case(tmp_path, FUNG)
+    for out in (linked, folder):
+        before = _tree(tmp_path)
+        assert main(["run", str(case), "--out", str(out)]) == 2
+        assert "is not aeroflutter's manifest" in capsys.readouterr().err
+        assert _tree(tmp_path) == before
+    assert victim.read_text() == "precious\n"
+
+
+def test_numbers_within_bounds_but_too_far_apart_exit_2(tmp_path, capsys):
+    """Each number is in [1e-20, 1e20], together they overflow: exit 2, not a traceback."""
+    text = FUNG.replace("mass_ratio = 40.0", "mass_ratio = 1e-20", 1)
+    assert main(["run", str(_case(tmp_path, text)), "--method", "pk"]) == 2
+    err = capsys.readouterr().err
+    assert "cannot be solved in floating point" in err and "Traceback" not in err
+
+
+def test_lattice_k_beyond_its_limit_names_the_speed_grid(tmp_path, capsys):
+    text = (BUILTIN / "agard445_m0901.toml").read_text()
+    text = text.replace("min = 100.0, max = 450.0", "min = 0.05, max = 450.0")
+    text = text.replace('"agard445/', f'"{BUILTIN / "agard445"}/')
+    assert main(["run", str(_case(tmp_path, text))]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("aeroflutter: error: solver.speed:") and "above the limit" in err
+
+
+def test_determinant_method_on_many_modes_does_not_crash(tmp_path, capsys):
+    """A degree-11 determinant polynomial: Brent's method meets NaN and falls back."""
+    text = (BUILTIN / "tapered_beam.toml").read_text()
+    text = text.replace("bending_modes = 1", "bending_modes = 8").replace(
+        "torsion_modes = 1", "torsion_modes = 4"
+    )
+    assert main(["run", str(_case(tmp_path, text)), "--method", "determinant", "--json"]) == 0
+    json.loads(capsys.readouterr().out, parse_constant=lambda name: pytest.fail(name))
