@@ -1,4 +1,4 @@
-"""The command line: contracts of design.md and the clear-error treatment of bad input."""
+"""The command line: its JSON and exit-code contracts and its clear errors on bad input."""
 
 from __future__ import annotations
 
@@ -152,7 +152,7 @@ def test_wing_case_runs_and_modes(tmp_path, capsys):
     assert main(["modes", str(case), "--json"]) == 0
     modes = json.loads(capsys.readouterr().out)["modes"]
     assert [m["type"] for m in modes] == ["bending", "torsion"]
-    assert abs(modes[0]["frequency"] - 5.742) < 0.003 * 5.742  # design.md reconstruction
+    assert abs(modes[0]["frequency"] - 5.742) < 0.003 * 5.742  # docs/thesis-inputs.md
     out = tmp_path / "out"
     assert main(["run", str(case), "--json", "--method", "pk", "--out", str(out)]) == 0
     data = json.loads(capsys.readouterr().out)

@@ -1,8 +1,8 @@
 """Doublet-lattice wings end to end: modal data or beam modes, splines, DLM, p-k.
 
 References: AGARD 445.6 weakened wing, wind-tunnel flutter points (Yates, AGARD R-765,
-1988, via shared/reference/agard445); the thesis's MSC Nastran doublet-lattice p-k results
-for its chapter-4 beams (figures 4.35, 4.51: 60.2 m/s and 53.7 m/s, design.md). SI units.
+1988, shipped in cases/builtin/agard445); the thesis's MSC Nastran doublet-lattice p-k
+results for its chapter-4 beams (figures 4.35, 4.51: 60.2 and 53.7 m/s). SI units.
 """
 
 from __future__ import annotations

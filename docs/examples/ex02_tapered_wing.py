@@ -1,6 +1,6 @@
 """Example 2: the thesis's double-tapered beam as a strip-theory wing, three modal methods.
 
-Thesis section 4.4.2 with the dimensions reconstructed in design.md: a 3 m aluminium
+Thesis section 4.4.2 with the dimensions reconstructed in docs/thesis-inputs.md: a 3 m aluminium
 cantilever, chord 1.0 -> 0.5 m, thickness 10 -> 5 mm, sea-level air. The thesis's MSC
 Nastran doublet-lattice p-k analysis gives 53.7 m/s; strip theory, with no tip loss,
 comes out lower (the thesis's conclusion), and Euler-Bernoulli, Timoshenko and

@@ -1,6 +1,6 @@
 """The thesis's chapter-4 beams (sec. 4.4.1 uniform, sec. 4.4.2 double tapered), rad/s.
 
-Inputs: the design.md reconstruction (the thesis gives the dimensions only in figures).
+Inputs: as reconstructed in docs/thesis-inputs.md (the thesis gives them only in figures).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from aeroflutter.structure.thesis_beams import (
     modal_comparison_rows,
 )
 
-# Acceptance (issue 3): the beam-element frequencies within 0.3 % of the design.md values.
+# Acceptance (issue 3): beam-element frequencies within 0.3 % of docs/thesis-inputs.md.
 THESIS_RTOL = 3e-3
 # Our 10-segment lumped torsion of the tapered beam reproduces the thesis's 51.7801.
 LUMPED_TAPERED_TORSION_RTOL = 1e-4

@@ -10,7 +10,7 @@ points per unit pressure-coefficient jump on the boxes,
   alpha, nose up, has ``w/U = -alpha``);
 - ``Delta c_p = (p_lower - p_upper)/q``: positive lifts (box force ``q A_j Delta c_p,j``
   along +z, acting at the load point);
-- ``k = omega b_ref / U`` with the given reference semi-chord ``b_ref`` (design.md); the
+- ``k = omega b_ref / U`` with the given reference semi-chord ``b_ref``; the
   kernel uses ``omega/U = k / b_ref`` per unit length (PanelAero's "k" is this omega/U;
   Nastran's KFREQ is our k with its REFC/2 as b_ref).
 

@@ -1,7 +1,7 @@
 """Panel grids of lifting surfaces for the vortex- and doublet-lattice methods.
 
 A :class:`PanelGrid` is a set of trapezoidal boxes in the z = 0 plane (x aft, y to the
-right or outboard, z up; design.md axes). Each box carries what the lattice methods need:
+right or outboard, z up). Each box carries what the lattice methods need:
 its doublet (bound-vortex) line on the box quarter chord, its receiving (collocation)
 point at three-quarter chord mid-span, its load point at quarter chord mid-span, and its
 area, mid-span chord and span. :func:`trapezoidal_grid` lays out one trapezoidal half

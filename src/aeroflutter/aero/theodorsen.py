@@ -13,7 +13,8 @@ References
    flutter", NACA Report 496, 1935.
 .. [2] R. T. Jones, "Operational treatment of the nonuniform-lift theory in airplane
    dynamics", NACA Report 667, 1938 (two-pole approximation of C(k)).
-.. [3] The thesis, ``shared/seeds/000_1fef51432d1a296c.txt``, eqs. (2.28)-(2.31),
+.. [3] The thesis, *Investigation of the effect of different modal analysis methods on
+   flutter speed calculation* (M.Sc., 2020), eqs. (2.28)-(2.31),
    (2.37)-(2.64) and (3.61).
 """
 

@@ -30,7 +30,7 @@ _FLAP_KEYS = (
 
 
 class SectionTable(StrictModel):
-    """``[section]`` of design.md."""
+    """``[section]`` of a section case file."""
 
     semi_chord: float = Field(gt=0.0, description="b > 0, case length unit")
     elastic_axis: float = Field(ge=-1.0, le=1.0, description="a in [-1, 1]")

@@ -1,4 +1,4 @@
-"""Wing case files (``kind = "wing"``, design.md): schema, checks, and the typed case.
+"""Wing case files (``kind = "wing"``): schema, checks, and the typed case.
 
 :func:`parse_wing_case` validates a TOML document (already loaded into a dict) once and
 returns a frozen :class:`WingCase`; every bad input raises one

@@ -1,7 +1,6 @@
 """The generalized aeroelastic system that every producer builds and every solver reads.
 
-In n generalized coordinates q, with harmonic motion ``q = q0 exp(i omega t)``
-(design.md)::
+In n generalized coordinates q, with harmonic motion ``q = q0 exp(i omega t)``::
 
     ( -omega^2 M + i omega B + (1 + i g) K ) q = q_inf Q(k, Mach) q,
     k = omega b_ref / U,   q_inf = rho U^2 / 2.
@@ -45,7 +44,7 @@ AeroOperator = Callable[[NDArray[np.float64], float], NDArray[np.complex128]]
 
 @dataclass(frozen=True, slots=True, eq=False)
 class GeneralizedSystem:
-    """Generalized aeroelastic system (design.md).
+    """Generalized aeroelastic system.
 
     Attributes
     ----------

@@ -1,4 +1,4 @@
-"""The JSON output of ``aeroflutter run --json`` (design.md contract)."""
+"""The JSON output of ``aeroflutter run --json`` (the JSON contract)."""
 
 from __future__ import annotations
 
@@ -53,7 +53,7 @@ def mode_entries(system: GeneralizedSystem) -> list[dict[str, Any]]:
 
 
 def analysis_to_json(analysis: Analysis) -> dict[str, Any]:
-    """The ``run --json`` object of design.md, plus ``divergence`` points and ``work``."""
+    """The ``run --json`` object, plus ``divergence`` points and ``work``."""
     result, case = analysis.result, analysis.case
     flutter = []
     for p in result.onsets:

@@ -10,7 +10,7 @@ Two sources give them:
 
 :class:`WingProperties` holds one of them with the semi-span, the elastic axis and the CG
 offset, and :meth:`WingProperties.evaluate` returns every property at an array of span
-stations as one :class:`SpanwiseProperties`. Axes (design.md): x chordwise aft, y spanwise
+stations as one :class:`SpanwiseProperties`. Axes: x chordwise aft, y spanwise
 (beam axis, root at y = 0), z up. ``elastic_axis`` (a) and ``cg_offset`` (x_alpha) are in
 semi-chords, as in the thesis.
 

@@ -30,7 +30,7 @@ mass shape functions uses the element's harmonic means of EI and kGA. (Stiffness
 constant-Phi IIE shape functions with a varying EI was tried and rejected: it couples taper
 into spurious shear strain, an error as large as the whole shear effect at coarse meshes.)
 
-Axes (design.md): beam axis y. Element matrices are formed in the local frame of thesis
+Axes (docs/thesis-inputs.md): beam axis y. Element matrices are formed in the local frame of thesis
 eqs. (4.37)-(4.43) (x1 along the beam, Przemieniecki's DOF order u1 u2 u3 theta1 theta2
 theta3 per node) with x1 = y, x2 = -x, x3 = z, and rotated to the wing axes
 (u_x, u_y, u_z, rot_x, rot_y, rot_z per node) by T^T K T (thesis eq. (4.43)).

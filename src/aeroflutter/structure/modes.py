@@ -8,8 +8,8 @@ thesis's omega_w, omega_theta, f_w, f_theta; bending first, then torsion), and
 :func:`shape_polynomials` reproduces the thesis's 4th-order polynomial fits in y* = y/l
 (chapter 4, sec. 4.4). The nodal shapes stay the primary representation.
 
-DOF order per node (design.md axes): (u_x, u_y, u_z, rot_x, rot_y, rot_z). Out-of-plane
-bending is u_z with rot_x = du_z/dy, twist is rot_y (nose-up positive, x aft), in-plane
+DOF order per node (axes in docs/thesis-inputs.md): (u_x, u_y, u_z, rot_x, rot_y, rot_z).
+Out-of-plane bending is u_z with rot_x = du_z/dy, twist is rot_y (nose-up positive, x aft), in-plane
 bending u_x with rot_z = -du_x/dy, axial u_y.
 """
 
@@ -236,7 +236,7 @@ def shape_polynomials(modes: Modes, degree: int = 4) -> FloatArray:
 
 
 def modes_to_json(modes: Modes) -> list[dict[str, Any]]:
-    """Mode entries of the design.md JSON contract, in the order of ``modes``.
+    """Mode entries of the ``--json`` output, in the order of ``modes``.
 
     Each entry: ``frequency`` (rad/s), ``frequency_hz``, ``type`` (bending, torsion,
     inplane, axial or coupled), plus ``family`` (the dominant family, also for coupled

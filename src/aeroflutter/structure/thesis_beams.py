@@ -2,9 +2,9 @@
 
 :func:`modal_comparison_rows` computes the first bending and first torsion frequencies of
 the built-in uniform and double-tapered beams (``cases/builtin/*_beam.toml``, the
-reconstructed inputs of design.md) with each method the thesis used, and puts them beside
+inputs reconstructed in docs/thesis-inputs.md) with each method the thesis used, beside
 the thesis's printed values (``cases/builtin/thesis_chapter4_modes.toml``) and the
-design.md reference, with one sentence on each difference.
+reconstruction's reference, with one sentence on each difference.
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ class ModalComparisonRow:
     quantity : str
         E.g. "first bending frequency (rad/s), euler-bernoulli 200 elements".
     reference : float
-        design.md value reproduced by the reconstructed inputs.
+        value the reconstructed inputs reproduce (docs/thesis-inputs.md).
     thesis : float
         The thesis's value for this method.
     aeroflutter : float
@@ -282,10 +282,10 @@ def modal_report_sections(
     section = ReportSection(
         "Chapter 4: natural modes of the beams",
         (
-            "Inputs: the design.md reconstruction of the beams (the thesis gave their "
-            "dimensions only in figures): 3.0 m span, uniform 0.9 m x 10 mm, double tapered "
+            "Inputs: the beams as reconstructed in docs/thesis-inputs.md (the thesis gave "
+            "their dimensions only in figures): 3.0 m span, uniform 0.9 m x 10 mm, double tapered "
             "1.0 m x 10 mm to 0.5 m x 5 mm, aluminium E = 70 GPa, nu = 0.35, rho = 2700 kg/m^3, "
-            "EI = E c h^3 / 12. Reference = the design.md frequencies these inputs reproduce; "
+            "EI = E c h^3 / 12. Reference = the frequencies these inputs reproduce; "
             "thesis = its value for the same method; aeroflutter = ours with the same method "
             "and discretisation (Nastran rows: ours by Euler-Bernoulli).",
             "Polynomial fits of the normalised shapes in y* = y/l, highest power first:",

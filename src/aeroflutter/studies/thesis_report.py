@@ -147,7 +147,7 @@ def _builtin_toml(name: str) -> dict[str, Any]:
 def nastran_zero_damping(beam: str) -> tuple[float, float]:
     """Speed (m/s) and frequency (Hz) where the thesis's Nastran p-k damping crosses zero.
 
-    Linear interpolation in its printed table (figure 4.35 or 4.51), as design.md did.
+    Linear interpolation in its printed table (figure 4.35 or 4.51).
     """
     t = _builtin_toml("thesis_chapter4_nastran.toml")[beam]
     u, g, f = (np.array(t[key]) for key in ("velocity", "damping", "frequency_hz"))
@@ -305,7 +305,7 @@ def chapter4_sections(out: Path, progress: Progress) -> tuple[list[ReportSection
             )
         text = (
             f"The {beam} beam of thesis section 4.4 with the dimensions reconstructed in "
-            "design.md, strip theory (exact Theodorsen function, b_ref at 75 % span), "
+            "docs/thesis-inputs.md, strip theory (exact Theodorsen function, b_ref at 75 % span), "
             f"sea-level air. Reference: the thesis's MSC Nastran doublet-lattice p-k result, "
             f"{nastran['speed']} m/s at about {nastran['frequency_hz']} Hz, interpolated at "
             "zero damping from its tables (figures 4.35 and 4.51). Strip theory, without "
@@ -362,7 +362,7 @@ def _agard_section() -> ReportSection:
     text = (
         "The thesis's tables 4.3 and 4.4: MSC Nastran (doublet lattice) against the wind "
         "tunnel for the weakened AGARD 445.6 wing. aeroflutter takes the wing's modes as "
-        "given (Yates' calculated modes, shared/reference/agard445), so the frequency rows "
+        "given (Yates' calculated modes, cases/builtin/agard445), so the frequency rows "
         "have no aeroflutter value; its doublet-lattice flutter results at every subsonic "
         "test point, M = 0.901 included, are in the AGARD 445.6 section below.",
     )

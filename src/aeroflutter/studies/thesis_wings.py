@@ -9,7 +9,7 @@ axis and CG at mid-chord. The source's air density is not in the thesis: sea lev
 1.225 kg/m^3.
 
 Chapter 4 (section 4.4): 3 m aluminium beams, uniform 0.9 m x 10 mm, double tapered
-1.0 -> 0.5 m x 10 -> 5 mm (the dimensions reconstructed in design.md), beam bending
+1.0 -> 0.5 m x 10 -> 5 mm (the dimensions reconstructed in docs/thesis-inputs.md), beam bending
 stiffness, modes by concentrated masses (10 segments), Euler-Bernoulli and Timoshenko
 elements (200), and analytic modes for the uniform beam.
 """
@@ -36,12 +36,12 @@ SEA_LEVEL_DENSITY = 1.225  # kg/m^3, ISA
 
 ALUMINIUM = {"youngs_modulus": 70e9, "poisson_ratio": 0.35, "density": 2700.0}  # eq. (3.69)
 
-CHAPTER4_BEAMS = {  # design.md's reconstructed dimensions (m)
+CHAPTER4_BEAMS = {  # reconstructed dimensions (m), docs/thesis-inputs.md
     "uniform": {"root": (0.9, 0.010), "tip": (0.9, 0.010)},
     "tapered": {"root": (1.0, 0.010), "tip": (0.5, 0.005)},
 }
 
-NASTRAN_PK = {  # thesis figures 4.35 and 4.51, interpolated at zero damping (design.md)
+NASTRAN_PK = {  # thesis figures 4.35 and 4.51, interpolated at zero damping
     "uniform": {"speed": 60.2, "frequency_hz": 3.3, "reference_semi_chord": 0.5},
     "tapered": {"speed": 53.7, "frequency_hz": 6.0, "reference_semi_chord": 0.3125},
 }
@@ -133,7 +133,7 @@ def beam_case_data(
     )
 
 
-AGARD_PLANFORM = {  # the grid of the modal data (shared/reference/agard445/planform.json)
+AGARD_PLANFORM = {  # the grid of the modal data (cases/builtin/agard445/planform.json)
     "root_chord": 0.557784,
     "tip_chord": 0.368198,
     "semi_span": 0.762,
