@@ -212,8 +212,7 @@ def _reproduce(args: argparse.Namespace) -> int:
     def progress(message: str) -> None:
         print(message, file=sys.stderr, flush=True)
 
-    check_output_folder(args.out)
-    with staged_output(args.out) as stage:
+    with staged_output(args.out) as stage:  # checks --out before computing
         rows = reproduce(stage, progress=progress)
     _emit(
         comparison_table_text(rows)

@@ -90,7 +90,7 @@ def find_crossings(
             )
         change = nonzero[:-1][sign[nonzero[:-1]] != sign[nonzero[1:]]]
         after = nonzero[1:][sign[nonzero[:-1]] != sign[nonzero[1:]]]
-        found: list[tuple[int, FlutterPoint]] = []
+        found: list[FlutterPoint] = []  # in sweep order
         for i, m in zip(change, after, strict=True):  # a handful of crossings per branch
             i, m = int(i), int(m)
             rising = sign[m] > 0.0
@@ -121,14 +121,11 @@ def find_crossings(
             kind: Literal["onset", "recovery", "divergence"] = (
                 "recovery" if not rising else "divergence" if static else "onset"
             )
-            found.append((i, FlutterPoint(speed, omega, k, j, kind)))
-        for n, (_, p) in enumerate(found):  # in sweep order
-            if p.kind == "onset" and any(q.kind == "recovery" for _, q in found[n + 1 :]):
-                found[n] = (
-                    found[n][0],
-                    FlutterPoint(p.speed, p.frequency, p.reduced_frequency, j, "onset", True),
-                )
-        points.extend(p for _, p in found)
+            found.append(FlutterPoint(speed, omega, k, j, kind))
+        for n, p in enumerate(found):
+            if p.kind == "onset" and any(q.kind == "recovery" for q in found[n + 1 :]):
+                found[n] = FlutterPoint(p.speed, p.frequency, p.reduced_frequency, j, "onset", True)
+        points.extend(found)
     points.sort(key=lambda p: p.speed)
     return Crossings(tuple(points), tuple(notes))
 
