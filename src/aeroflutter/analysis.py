@@ -23,7 +23,7 @@ from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.resources import MemoryNeed, check_memory
 from aeroflutter.structure import compute_modes
 
-__all__ = ["Analysis", "build_system", "run_case", "solver_grid"]
+__all__ = ["Analysis", "build_system", "run_case", "solve_system", "solver_grid", "wing_modes"]
 
 DEFAULT_K_GRID = (0.01, 2.0, 500)  # reduced frequencies of a k sweep when a case gives none
 DEFAULT_SPEED_COUNT = 200  # p-k speeds when a case gives none, geometrically spaced
@@ -240,3 +240,22 @@ def finite_or_none(value: float | None) -> float | None:
     if value is None or not np.isfinite(value):
         return None
     return float(value)
+
+
+def wing_modes(case: Any) -> Any:
+    """The modes a wing case uses (its ``[structure]`` selection)."""
+    return compute_modes(case)
+
+
+def solve_system(case: Any, system: GeneralizedSystem, method: str | None = None) -> FlutterResult:
+    """Solve ``system`` with the case's grid and options for ``method`` (default: the case's)."""
+    name = method or case.solver.method
+    grid = solver_grid(case.solver, system, name)
+    options: Any
+    if name == "pk":
+        options = PKOptions(tolerance=case.solver.tolerance, max_iterations=case.solver.max_iterations)
+    elif name == "k":
+        options = KOptions()
+    else:
+        options = DeterminantOptions()
+    return solve(system, grid, method=name, options=options)
