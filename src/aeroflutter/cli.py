@@ -19,6 +19,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from aeroflutter.errors import AeroflutterWarning, CaseError, NumericalRangeError
+from aeroflutter.flutter.registry import method_names
 from aeroflutter.report.json_text import strict_json
 from aeroflutter.report.output_folder import check_output_folder, staged_output
 from aeroflutter.resources import MEMORY_LIMIT_VARIABLE, check_memory, memory_limit
@@ -41,9 +42,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("case", type=Path, help="case file (TOML)")
     run.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
     run.add_argument("--out", type=Path, help="write plots, results.json and reports here")
-    run.add_argument(
-        "--method", choices=["k", "pk", "determinant"], help="override [solver] method"
-    )
+    run.add_argument("--method", choices=method_names(), help="override [solver] method")
     modes = sub.add_parser("modes", help="modal analysis of a wing case")
     modes.add_argument("case", type=Path, help="wing case file (TOML)")
     modes.add_argument("--json", action="store_true", help="print the modes as JSON on stdout")
@@ -66,8 +65,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from aeroflutter.analysis import run_case
     from aeroflutter.cases.loader import load_case
+    from aeroflutter.pipeline import run_case
     from aeroflutter.report.json_output import analysis_to_json
 
     limit = memory_limit(args.memory_limit)
@@ -89,16 +88,12 @@ def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
     with staged_output(out) as stage:
         figures: tuple[str, ...] = ()
         if analysis.result.branches or analysis.result.flutter_points:
-            grid = analysis.case.solver.speed
             plot_vg_vf(
-                analysis.result,
-                stage / "vg_vf.png",
-                title=f"{data['name']}: {data['method']}",
-                speed_limits=None if grid is None else (grid.min, grid.max),
+                analysis.result, stage / "vg_vf.png", title=f"{data['name']}: {data['method']}"
             )
             figures = ("vg_vf.png",)
         crit = data["critical"] or {}
-        ref = analysis.case.reference
+        ref = analysis.reference
         name, note = data["name"], ref.source
         rows = (
             ComparisonRow(name, "flutter speed", ref.flutter_speed, None, crit.get("speed"), note),
@@ -140,11 +135,10 @@ def _run_summary(data: dict[str, Any]) -> str:
 
 
 def _modes(args: argparse.Namespace) -> int:
-    from aeroflutter.analysis import structure_memory
     from aeroflutter.cases.loader import load_case
     from aeroflutter.cases.wing import WingCase
-    from aeroflutter.structure import compute_modes
-    from aeroflutter.structure.modes import modes_to_json
+    from aeroflutter.pipeline import case_mode_entries, structure_memory
+    from aeroflutter.report.json_output import modes_to_json
 
     limit = memory_limit(args.memory_limit)
     if args.out is not None:
@@ -152,35 +146,16 @@ def _modes(args: argparse.Namespace) -> int:
     case = load_case(args.case)
     if not isinstance(case, WingCase):
         raise CaseError("kind", 'modes needs a wing case (kind = "wing")')
-    if case.structure.method == "modal":  # modes given as data: list them
-        return _print_modes({"name": case.name, "modes": _modal_entries(case)}, args.json)
     check_memory(structure_memory(case), limit)
-    modes = compute_modes(case)
-    data: dict[str, Any] = {"name": case.name, "modes": modes_to_json(modes)}
-    if args.out is not None:
+    entries, modes = case_mode_entries(case)
+    data: dict[str, Any] = {"name": case.name, "modes": modes_to_json(entries)}
+    if args.out is not None and modes is not None:
         from aeroflutter.report.mode_plots import plot_mode_shapes
 
         with staged_output(args.out) as stage:
             plot_mode_shapes(modes, stage / "mode_shapes.png")
             (stage / "modes.json").write_text(strict_json(data), encoding="utf-8")
     return _print_modes(data, args.json)
-
-
-def _modal_entries(case: Any) -> list[dict[str, Any]]:
-    from aeroflutter.structure.modal_data import read_modal_data
-
-    if case.structure.modes_file is None or case.structure.shapes_file is None:
-        raise CaseError("structure.modes_file", 'method = "modal" needs both data files')
-    data = read_modal_data(case.structure.modes_file, case.structure.shapes_file)
-    return [
-        {
-            "frequency": float(w),
-            "frequency_hz": float(w / (2 * np.pi)),
-            "type": t,
-            "generalized_mass": float(m),
-        }
-        for w, t, m in zip(data.frequency, data.mode_type, data.generalized_mass, strict=True)
-    ]
 
 
 def _print_modes(data: dict[str, Any], as_json: bool) -> int:

@@ -11,8 +11,8 @@ from typing import Any
 import numpy as np
 
 from aeroflutter.aero.theodorsen import theodorsen_exact, theodorsen_jones, theodorsen_one_pole
-from aeroflutter.analysis import Analysis, run_case
 from aeroflutter.cases.loader import parse_case
+from aeroflutter.pipeline import Analysis, run_case
 from aeroflutter.report.document import ComparisonRow, ReportSection, write_report
 from aeroflutter.report.json_output import analysis_to_json
 from aeroflutter.report.json_text import strict_json
@@ -133,8 +133,8 @@ def _speed_label(name: str) -> str:
 
 
 def _limits(case: Any) -> tuple[float, float] | None:
-    g = case.solver.speed
-    return None if g is None else (g.min, g.max)
+    g = case.solver.speed_grid
+    return None if g is None else (float(g.speed[0]), float(g.speed[-1]))
 
 
 def _divergence_row(case: Any, analysis: Analysis) -> ComparisonRow:

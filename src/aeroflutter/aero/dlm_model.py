@@ -186,6 +186,7 @@ def dlm_system(
     reference_semi_chord: float,
     structural_damping: float = 0.0,
     dof_labels: tuple[str, ...] = (),
+    dof_types: tuple[str, ...] = (),
     options: DLMOptions = DLMOptions(),
 ) -> GeneralizedSystem:
     """The generalized system of a doublet-lattice wing on its modes.
@@ -205,4 +206,5 @@ def dlm_system(
         mach=mach,
         structural_damping=structural_damping,
         dof_labels=dof_labels,
+        dof_types=dof_types,
     )

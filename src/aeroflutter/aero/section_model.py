@@ -74,4 +74,5 @@ def typical_section_system(
         mach=mach,
         structural_damping=section.structural_damping,
         dof_labels=section.dof_labels,
+        dof_types=("bending", "torsion", "flap")[: 2 if flap is None else 3],
     )

@@ -258,4 +258,5 @@ def strip_system(
         mach=mach,
         structural_damping=structural_damping,
         dof_labels=numbered_mode_labels(modes.mode_type),
+        dof_types=modes.mode_type,
     )

@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Literal
 
-import numpy as np
 from pydantic import (
     BaseModel,
     ConfigDict,
@@ -21,17 +20,23 @@ from pydantic import (
 )
 
 from aeroflutter.errors import MAGNITUDE_LIMIT, CaseError
+from aeroflutter.flutter import KGrid, PKOptions, SpeedGrid, method_names
 
 __all__ = [
+    "DEFAULT_K_GRID",
+    "CaseFileBase",
     "FlowTable",
-    "ReferenceTable",
     "GridTable",
-    "KGrid",
+    "ReferenceTable",
+    "SolverSettings",
     "SolverTable",
-    "SpeedGrid",
     "StrictModel",
+    "solver_settings",
     "validation_error_to_case_error",
 ]
+
+MethodName = Literal[method_names()]  # type: ignore[valid-type]
+"""The ``[solver] method`` choices: every method of the solver registry."""
 
 
 def _check_magnitude(value: Any) -> Any:
@@ -97,7 +102,7 @@ K_RANGE = (1e-4, 100.0)
 class SolverTable(StrictModel):
     """``[solver]``: method, Theodorsen variant and the k / speed grids."""
 
-    method: Literal["k", "pk", "determinant"] = "k"
+    method: MethodName = "k"  # type: ignore[valid-type]
     theodorsen: Literal["exact", "jones", "one-pole"] = "exact"
     reduced_frequency: GridTable | None = None
     speed: GridTable | None = None
@@ -118,40 +123,61 @@ class SolverTable(StrictModel):
         return grid
 
 
-@dataclass(frozen=True, slots=True, eq=False)
-class KGrid:
-    """Reduced frequencies k = omega b_ref / U of a k sweep, shape (n_k,), increasing."""
+class CaseFileBase(StrictModel):
+    """What every case file has: its kind and name, ``[flow]``, ``[solver]`` and
+    ``[reference]``; each kind adds its own tables."""
 
-    reduced_frequency: np.ndarray
+    kind: str
+    name: str = Field(min_length=1)
+    flow: FlowTable = FlowTable()
+    solver: SolverTable = SolverTable()
+    reference: ReferenceTable = ReferenceTable()
 
-    def __post_init__(self) -> None:
-        k = np.asarray(self.reduced_frequency, dtype=float)
-        if k.ndim != 1 or k.size < 2 or not np.all(np.diff(k) > 0) or k[0] <= 0:
-            raise ValueError("reduced_frequency must be a positive increasing 1-D array")
-        k.setflags(write=False)
-        object.__setattr__(self, "reduced_frequency", k)
 
-    @classmethod
-    def linspace(cls, k_min: float, k_max: float, count: int) -> KGrid:
-        return cls(np.linspace(k_min, k_max, count))
+DEFAULT_K_GRID = (0.01, 2.0, 500)
+"""min, max, count of the k sweep when a case gives none."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
-class SpeedGrid:
-    """Flight speeds of a p-k sweep (case speed unit), shape (n_u,), increasing."""
+class SolverSettings:
+    """The validated ``[solver]`` table, with its grids built.
 
-    speed: np.ndarray
+    Attributes
+    ----------
+    method : str
+        A name of :data:`aeroflutter.flutter.SOLVERS`.
+    theodorsen : {"exact", "jones", "one-pole"}
+    k_grid : KGrid
+        The case's ``reduced_frequency`` grid, or :data:`DEFAULT_K_GRID`.
+    speed_grid : SpeedGrid or None
+        The case's ``speed`` grid; None: the assembly layer covers the k grid's speeds.
+    structural_damping : float or None
+    pk_options : PKOptions
+        ``tolerance`` and ``max_iterations``.
+    """
 
-    def __post_init__(self) -> None:
-        u = np.asarray(self.speed, dtype=float)
-        if u.ndim != 1 or u.size < 2 or not np.all(np.diff(u) > 0) or u[0] <= 0:
-            raise ValueError("speed must be a positive increasing 1-D array")
-        u.setflags(write=False)
-        object.__setattr__(self, "speed", u)
+    method: str
+    theodorsen: Literal["exact", "jones", "one-pole"]
+    k_grid: KGrid
+    speed_grid: SpeedGrid | None
+    structural_damping: float | None
+    pk_options: PKOptions
 
-    @classmethod
-    def linspace(cls, u_min: float, u_max: float, count: int) -> SpeedGrid:
-        return cls(np.linspace(u_min, u_max, count))
+
+def solver_settings(table: SolverTable) -> SolverSettings:
+    """Build the grids of a validated ``[solver]`` table."""
+    k = table.reduced_frequency
+    k_grid = KGrid.linspace(*DEFAULT_K_GRID) if k is None else KGrid.linspace(k.min, k.max, k.count)
+    u = table.speed
+    speed_grid = None if u is None else SpeedGrid.linspace(u.min, u.max, u.count)
+    return SolverSettings(
+        method=table.method,
+        theodorsen=table.theodorsen,
+        k_grid=k_grid,
+        speed_grid=speed_grid,
+        structural_damping=table.structural_damping,
+        pk_options=PKOptions(tolerance=table.tolerance, max_iterations=table.max_iterations),
+    )
 
 
 def _field_description(model: type[BaseModel] | None, loc: tuple[Any, ...]) -> str | None:

@@ -9,10 +9,12 @@ import numpy as np
 from pydantic import Field, ValidationError
 
 from aeroflutter.cases.common import (
+    CaseFileBase,
     FlowTable,
     ReferenceTable,
-    SolverTable,
+    SolverSettings,
     StrictModel,
+    solver_settings,
     validation_error_to_case_error,
 )
 from aeroflutter.errors import CaseError
@@ -55,24 +57,29 @@ class SectionTable(StrictModel):
     omega_flap: float | None = Field(default=None, gt=0.0, description="> 0 rad/s")
 
 
-class SectionFile(StrictModel):
+class SectionFile(CaseFileBase):
+    """A whole section case file."""
+
     kind: Literal["section"]
     name: str = "section"
     section: SectionTable
-    flow: FlowTable = FlowTable()
-    solver: SolverTable = SolverTable()
-    reference: ReferenceTable = ReferenceTable()
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False)
 class SectionCase:
-    """A validated section case: the section, the flow and the solver settings."""
+    """A validated section case: the section, the flow and the solver settings (grids
+    built); k is referred to the section's semi-chord."""
 
     name: str
     section: TypicalSection
     flow: FlowTable
-    solver: SolverTable
+    solver: SolverSettings
     reference: ReferenceTable = ReferenceTable()
+
+    @property
+    def reference_semi_chord(self) -> float:
+        """b_ref of k = omega b_ref / U: the section's semi-chord."""
+        return self.section.semi_chord
 
     @property
     def density(self) -> float:
@@ -132,4 +139,6 @@ def parse_section_case(data: dict[str, Any]) -> SectionCase:
                 "the flap's mass and inertia make the section mass matrix not positive "
                 "definite; reduce flap_mass_fraction or flap_cg_offset",
             )
-    return SectionCase(model.name, section, model.flow, model.solver, model.reference)
+    return SectionCase(
+        model.name, section, model.flow, solver_settings(model.solver), model.reference
+    )

@@ -33,10 +33,12 @@ import numpy as np
 from pydantic import BeforeValidator, Field, ValidationError, model_validator
 
 from aeroflutter.cases.common import (
+    CaseFileBase,
     FlowTable,
     ReferenceTable,
-    SolverTable,
+    SolverSettings,
     StrictModel,
+    solver_settings,
     validation_error_to_case_error,
 )
 from aeroflutter.errors import CaseError
@@ -49,7 +51,14 @@ from aeroflutter.structure.beam import (
 )
 from aeroflutter.structure.solve import StructureOptions
 
-__all__ = ["AeroOptions", "Planform", "WingCase", "parse_wing_case"]
+__all__ = [
+    "REFERENCE_STATION",
+    "AeroOptions",
+    "Planform",
+    "WingCase",
+    "parse_wing_case",
+    "reference_semi_chord",
+]
 
 
 class PropertyTable(StrictModel):
@@ -168,17 +177,13 @@ class AeroTable(StrictModel):
     )
 
 
-class WingCaseFile(StrictModel):
+class WingCaseFile(CaseFileBase):
     """A whole wing case file."""
 
     kind: Literal["wing"]
-    name: str = Field(min_length=1)
     wing: WingTable | None = None
     structure: StructureTable = StructureTable()
     aero: AeroTable = AeroTable()
-    flow: FlowTable = FlowTable()
-    solver: SolverTable = SolverTable()
-    reference: ReferenceTable = ReferenceTable()
 
 
 @dataclass(frozen=True, slots=True)
@@ -221,7 +226,12 @@ class WingCase:
         the modal files resolved against the case's directory.
     aero : AeroOptions
     flow : FlowTable
-    solver : SolverTable
+    solver : SolverSettings
+        With its grids built.
+    reference : ReferenceTable
+    reference_semi_chord : float
+        b_ref of every k of the case, whatever the aerodynamic model
+        (:data:`REFERENCE_STATION`).
     """
 
     name: str
@@ -229,8 +239,31 @@ class WingCase:
     structure: StructureOptions
     aero: AeroOptions
     flow: FlowTable
-    solver: SolverTable
-    reference: ReferenceTable = ReferenceTable()
+    solver: SolverSettings
+    reference: ReferenceTable
+    reference_semi_chord: float
+
+
+REFERENCE_STATION = 0.75
+"""Fraction of the semi-span whose semi-chord is b_ref when ``[aero] reference_semi_chord``
+is not given (the thesis's strip-theory convention), for strip theory and the doublet
+lattice alike."""
+
+
+def reference_semi_chord(aero: AeroOptions, wing: WingProperties | None) -> float:
+    """b_ref: ``[aero] reference_semi_chord``, else the semi-chord at 75 % of the semi-span
+    of the wing or, for modal data without one, of the planform."""
+    if aero.reference_semi_chord is not None:
+        return aero.reference_semi_chord
+    if wing is not None:
+        station = np.array([REFERENCE_STATION * wing.semi_span])
+        return float(wing.evaluate(station).semi_chord[0])
+    if aero.planform is not None:
+        p = aero.planform
+        return 0.5 * (p.root_chord + REFERENCE_STATION * (p.tip_chord - p.root_chord))
+    if aero.model == "dlm":
+        raise CaseError("aero.planform", "a doublet-lattice wing on modal data needs its planform")
+    raise CaseError("wing", "strip theory needs the [wing] table (chord, elastic axis, mass)")
 
 
 ISOTROPY_TOLERANCE = 0.02
@@ -457,12 +490,14 @@ def parse_wing_case(data: dict[str, Any], *, base_dir: Path) -> WingCase:
             "wing", 'required key is missing (every method but "modal" computes modes from [wing])'
         )
     wing = None if doc.wing is None else _wing_properties(doc.wing)
+    aero = _aero(doc.aero)
     return WingCase(
         name=doc.name,
         wing=wing,
         structure=structure,
-        aero=_aero(doc.aero),
+        aero=aero,
         flow=doc.flow,
-        solver=doc.solver,
+        solver=solver_settings(doc.solver),
         reference=doc.reference,
+        reference_semi_chord=reference_semi_chord(aero, wing),
     )

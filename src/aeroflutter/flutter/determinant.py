@@ -19,7 +19,6 @@ onset and the lowest is the critical one.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
@@ -27,15 +26,14 @@ from functools import partial
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.errors import AeroflutterWarning
-from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
 from aeroflutter.flutter.crossings import refine_root
-from aeroflutter.flutter.divergence import divergence_speed
+from aeroflutter.flutter.grids import KGrid
 from aeroflutter.flutter.kmethod import k_method_matrices
-from aeroflutter.flutter.result import FlutterPoint, FlutterResult, WorkCounters
+from aeroflutter.flutter.outcome import SolverOutcome
+from aeroflutter.flutter.result import FlutterPoint, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 
-__all__ = ["DeterminantOptions", "characteristic_coefficients", "solve_determinant"]
+__all__ = ["DeterminantOptions", "characteristic_coefficients", "determinant_method"]
 
 _REAL_ROOT_TOL = 1e-7  # |Im X| / |X| below which a root of Im D = 0 counts as real
 _SAME_ROOT = 0.25  # relative change in X between grid points that still follows one root
@@ -97,31 +95,30 @@ def _first(
     return func(kk, x_guess)[0]
 
 
-def solve_determinant(
-    system: GeneralizedSystem,
-    grid: NDArray[np.float64] | object,
-    *,
-    options: DeterminantOptions = DeterminantOptions(),
-) -> FlutterResult:
-    """Flutter points where Re D and Im D vanish together (classical method).
+def determinant_method(
+    system: GeneralizedSystem, grid: KGrid, options: DeterminantOptions
+) -> SolverOutcome:
+    """Flutter points where Re D and Im D vanish together (registry entry "determinant").
 
     Parameters
     ----------
     system : GeneralizedSystem
-    grid : KGrid or array_like, shape (n_k,)
+    grid : KGrid
         Reduced frequencies that bracket the flutter points.
-    options : DeterminantOptions, optional
+    options : DeterminantOptions
 
     Examples
     --------
+    >>> from aeroflutter.flutter import solve
     >>> from aeroflutter.structure.section import TypicalSection
     >>> from aeroflutter.aero.section_model import typical_section_system
     >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
-    >>> r = solve_determinant(typical_section_system(s, density=0.002378), np.linspace(0.05, 1, 50))
+    >>> system = typical_section_system(s, density=0.002378)
+    >>> r = solve(system, KGrid.linspace(0.05, 1.0, 50), method="determinant")
     >>> round(r.critical.speed, 1)
     161.8
     """
-    k = np.sort(np.asarray(getattr(grid, "reduced_frequency", grid), dtype=float))
+    k = grid.reduced_frequency
     b = system.reference_semi_chord
     coeffs = characteristic_coefficients(k_method_matrices(system, k))
     roots = _real_roots_of_imaginary_part(coeffs)
@@ -156,17 +153,7 @@ def solve_determinant(
             omega = 1.0 / np.sqrt(xf)
             points.append(FlutterPoint(float(omega * b / kf), float(omega), float(kf), col))
     points.sort(key=lambda p: p.speed)
-    notes = negligible_aero_note(aero_to_structure_ratio(system, reduced_frequency=k))
-    if not points:
-        notes.append(f"no flutter point for k = {k[0]:.4g} .. {k[-1]:.4g}")
-    for note in notes:
-        warnings.warn(note, AeroflutterWarning, stacklevel=2)
-    return FlutterResult(
-        method="determinant",
-        branches=(),
-        flutter_points=tuple(points),
-        divergence_speed=divergence_speed(system),
-        reference_semi_chord=b,
-        warnings=tuple(notes),
-        work=WorkCounters(root_evaluations=evaluations[0]),
-    )
+    # One companion eigen-solve per grid k and per residual evaluation (none for 1 DOF).
+    companions = (k.size + evaluations[0]) if system.size > 1 else 0
+    work = WorkCounters(eigen_solves=companions, root_evaluations=evaluations[0])
+    return SolverOutcome((), tuple(points), (), work)

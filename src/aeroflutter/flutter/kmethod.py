@@ -12,21 +12,19 @@ the stacked ``(n_k, n, n)`` matrices ``K^-1 [M + A(k)]``.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.errors import AeroflutterWarning
-from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
 from aeroflutter.flutter.crossings import find_crossings, refine_root
-from aeroflutter.flutter.divergence import divergence_speed
-from aeroflutter.flutter.result import Branch, FlutterResult, WorkCounters
+from aeroflutter.flutter.grids import KGrid
+from aeroflutter.flutter.outcome import SolverOutcome
+from aeroflutter.flutter.result import Branch, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.flutter.tracking import branch_label, match_cost, track_branches
 
-__all__ = ["KOptions", "eig_2x2", "k_method_eigen", "k_method_matrices", "solve_k"]
+__all__ = ["KOptions", "eig_2x2", "k_method", "k_method_eigen", "k_method_matrices"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -116,34 +114,34 @@ def _branch_arrays(
     return speed, g, omega
 
 
-def solve_k(
-    system: GeneralizedSystem, grid: NDArray[np.float64] | object, *, options: KOptions = KOptions()
-) -> FlutterResult:
-    """k-method flutter solution over a grid of reduced frequencies.
+def k_method(system: GeneralizedSystem, grid: KGrid, options: KOptions) -> SolverOutcome:
+    """k-method flutter solution over a grid of reduced frequencies (registry entry "k").
 
     Parameters
     ----------
     system : GeneralizedSystem
-    grid : KGrid or array_like, shape (n_k,)
-        Reduced frequencies ``k = omega b_ref / U`` (> 0); swept from high to low k, so
-        speed increases along each branch.
-    options : KOptions, optional
+    grid : KGrid
+        Reduced frequencies ``k = omega b_ref / U``; swept from high to low k, so speed
+        increases along each branch.
+    options : KOptions
 
     Returns
     -------
-    FlutterResult
-        Branches U-g and U-omega per mode, every g = 0 crossing, divergence.
+    SolverOutcome
+        Branches U-g and U-omega per mode and every g = 0 crossing.
 
     Examples
     --------
+    >>> from aeroflutter.flutter import solve
     >>> from aeroflutter.structure.section import TypicalSection
     >>> from aeroflutter.aero.section_model import typical_section_system
     >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
-    >>> r = solve_k(typical_section_system(s, density=0.002378), np.linspace(0.05, 1.0, 400))
+    >>> system = typical_section_system(s, density=0.002378)
+    >>> r = solve(system, KGrid.linspace(0.05, 1.0, 400), method="k")
     >>> round(r.critical.speed, 1)
     161.8
     """
-    k = np.sort(np.asarray(getattr(grid, "reduced_frequency", grid), dtype=float))[::-1]
+    k = grid.reduced_frequency[::-1]
     b = system.reference_semi_chord
     lam, vec = k_method_eigen(system, k)
     order, poor = track_branches(lam, vec, system.mass)
@@ -196,19 +194,10 @@ def solve_k(
         return float(w * b / root), float(w), float(root)
 
     crossings = find_crossings(branches, refine=refine if options.refine else None)
-    points = crossings.points
     notes.extend(crossings.notes)
-    notes.extend(negligible_aero_note(aero_to_structure_ratio(system, reduced_frequency=k)))
-    if not any(p.kind == "onset" for p in points):
-        notes.append(f"no flutter onset in the swept range k = {k[-1]:.4g} .. {k[0]:.4g}")
-    for note in notes:
-        warnings.warn(note, AeroflutterWarning, stacklevel=2)
-    return FlutterResult(
-        method="k",
-        branches=tuple(branches),
-        flutter_points=points,
-        divergence_speed=divergence_speed(system),
-        reference_semi_chord=b,
-        warnings=tuple(notes),
-        work=WorkCounters(eigen_solves=k.size + evaluations[0], root_evaluations=evaluations[0]),
+    return SolverOutcome(
+        tuple(branches),
+        crossings.points,
+        tuple(notes),
+        WorkCounters(eigen_solves=k.size + evaluations[0], root_evaluations=evaluations[0]),
     )

@@ -28,16 +28,14 @@ References
 
 from __future__ import annotations
 
-import warnings
 from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.errors import AeroflutterWarning
-from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
 from aeroflutter.flutter.crossings import Refiner, find_crossings, refine_root
-from aeroflutter.flutter.divergence import divergence_speed
+from aeroflutter.flutter.grids import SpeedGrid
+from aeroflutter.flutter.outcome import SolverOutcome
 from aeroflutter.flutter.pk_families import missed_families
 from aeroflutter.flutter.pk_roots import (
     OSCILLATORY,
@@ -47,11 +45,11 @@ from aeroflutter.flutter.pk_roots import (
     ranked_roots,
     state_roots,
 )
-from aeroflutter.flutter.result import Branch, FlutterResult, WorkCounters
+from aeroflutter.flutter.result import Branch, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.flutter.tracking import branch_label, track_branches
 
-__all__ = ["PKOptions", "pk_damping", "solve_pk"]
+__all__ = ["PKOptions", "pk_damping", "pk_method"]
 
 _STATIC_AFTER = 8  # iterations after which pairs cycling through a real root settle on it
 _FAMILY_JUMP = 0.3  # relative frequency jump between speeds that marks a change of family
@@ -182,31 +180,28 @@ def _changes_family(branch: Branch, below: float) -> bool:
     return bool(np.any(jump & (branch.speed[:-1] < below)))
 
 
-def solve_pk(
-    system: GeneralizedSystem,
-    grid: NDArray[np.float64] | object,
-    *,
-    options: PKOptions = DEFAULT_OPTIONS,
-) -> FlutterResult:
-    """p-k flutter solution over a grid of speeds.
+def pk_method(system: GeneralizedSystem, grid: SpeedGrid, options: PKOptions) -> SolverOutcome:
+    """p-k flutter solution over a grid of speeds (registry entry "pk").
 
     Parameters
     ----------
     system : GeneralizedSystem
-    grid : SpeedGrid or array_like, shape (n_U,)
+    grid : SpeedGrid
         Speeds (case unit), > 0.
-    options : PKOptions, optional
+    options : PKOptions
 
     Examples
     --------
+    >>> from aeroflutter.flutter import solve
     >>> from aeroflutter.structure.section import TypicalSection
     >>> from aeroflutter.aero.section_model import typical_section_system
     >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
-    >>> r = solve_pk(typical_section_system(s, density=0.002378), np.linspace(50, 400, 71))
+    >>> system = typical_section_system(s, density=0.002378)
+    >>> r = solve(system, SpeedGrid.linspace(50.0, 400.0, 71), method="pk")
     >>> round(r.critical.speed, 1)
     161.8
     """
-    speed = np.sort(np.asarray(getattr(grid, "speed", grid), dtype=float))
+    speed = grid.speed
     n, n_u = system.size, speed.size
     b = system.reference_semi_chord
     scale = float(max(system.natural_frequencies.max(), 1e-12))
@@ -249,10 +244,11 @@ def solve_pk(
         if options.refine
         else None,
     )
+    extra_work = WorkCounters()
     onsets = [p.speed for p in crossings.points if p.kind == "onset"]
     critical = min(onsets, default=float(speed[-1]))
     if any(_changes_family(br, critical) for br in branches):  # a family may go unfollowed
-        extra, extra_roots = missed_families(
+        extra, extra_roots, extra_work = missed_families(
             system, speed, crossings.points, n + 1, options, scale, counter
         )
         if extra:
@@ -270,23 +266,10 @@ def solve_pk(
                 if options.refine
                 else None,
             )
-    points = crossings.points
     notes.extend(crossings.notes)
-    notes.extend(negligible_aero_note(aero_to_structure_ratio(system, speed=speed)))
-    if not any(pt.kind == "onset" for pt in points):
-        notes.append(f"no flutter onset in the swept range U = {speed[0]:.4g} .. {speed[-1]:.4g}")
-    for note in notes:
-        warnings.warn(note, AeroflutterWarning, stacklevel=2)
-    return FlutterResult(
-        method="pk",
-        branches=branches,
-        flutter_points=points,
-        divergence_speed=divergence_speed(system),
-        reference_semi_chord=b,
-        warnings=tuple(notes),
-        work=WorkCounters(
-            eigen_solves=eigen_solves + counter[0],
-            iterations=iterations,
-            root_evaluations=counter[0],
-        ),
+    work = extra_work + WorkCounters(
+        eigen_solves=eigen_solves + counter[0],
+        iterations=iterations,
+        root_evaluations=counter[0],
     )
+    return SolverOutcome(branches, crossings.points, tuple(notes), work)

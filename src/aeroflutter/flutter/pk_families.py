@@ -17,15 +17,15 @@ across the speed grid, so that the p-k crossings themselves are found on it.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.flutter.kmethod import solve_k
+from aeroflutter.flutter.grids import KGrid
+from aeroflutter.flutter.kmethod import KOptions, k_method
 from aeroflutter.flutter.pk_roots import PKOptions, follow_root, pk_damping, state_roots
-from aeroflutter.flutter.result import Branch, FlutterPoint
+from aeroflutter.flutter.result import Branch, FlutterPoint, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.flutter.tracking import branch_label
 
@@ -38,18 +38,18 @@ _K_SAMPLES = 400
 
 def _neutral_points(
     system: GeneralizedSystem, speed: NDArray[np.float64], frequencies: NDArray[np.float64]
-) -> tuple[FlutterPoint, ...]:
-    """Zero crossings of the k-method's damping whose speed lies in the sweep."""
+) -> tuple[tuple[FlutterPoint, ...], WorkCounters]:
+    """Zero crossings of the k-method's damping whose speed lies in the sweep, and the
+    k-method's work."""
     b = system.reference_semi_chord
     omega = frequencies[frequencies > 0.0]
     k_lo = max(1e-4, 0.5 * float(omega.min()) * b / float(speed[-1]))
     k_hi = min(100.0, 2.0 * float(omega.max()) * b / float(speed[0]))
     if not k_hi > k_lo:
-        return ()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        result = solve_k(system, np.geomspace(k_lo, k_hi, _K_SAMPLES))
-    return tuple(p for p in result.flutter_points if speed[0] <= p.speed <= speed[-1])
+        return (), WorkCounters()
+    outcome = k_method(system, KGrid(np.geomspace(k_lo, k_hi, _K_SAMPLES)), KOptions())
+    inside = tuple(p for p in outcome.flutter_points if speed[0] <= p.speed <= speed[-1])
+    return inside, outcome.work
 
 
 def _follow_family(
@@ -90,19 +90,21 @@ def missed_families(
     options: PKOptions,
     scale: float,
     counter: list[int],
-) -> tuple[tuple[Branch, ...], list[NDArray[np.complex128]]]:
+) -> tuple[tuple[Branch, ...], list[NDArray[np.complex128]], WorkCounters]:
     """Branches of the root families through neutral points that ``found`` lacks.
 
-    Returns the new branches (numbered from ``first_number``) and their roots. Systems
+    Returns the new branches (numbered from ``first_number``), their roots and the work
+    of the k sweep and of labelling the branches (``follow_root`` counts in ``counter``). Systems
     with viscous damping are left as they are (the k-method's equation does not hold).
     """
     if np.any(system.damping != 0.0):
-        return (), []
+        return (), [], WorkCounters()
     b = system.reference_semi_chord
     frequencies = np.concatenate([system.natural_frequencies, [p.frequency for p in found]])
     branches: list[Branch] = []
     roots_of: list[NDArray[np.complex128]] = []
-    for point in _neutral_points(system, speed, frequencies):
+    points, work = _neutral_points(system, speed, frequencies)
+    for point in points:
         known = any(abs(p.speed - point.speed) <= _SAME_POINT * point.speed for p in found)
         if known or any(_passes_through(br, point) for br in branches):
             continue  # a p-k crossing already, or on a family just added
@@ -111,6 +113,7 @@ def missed_families(
             continue
         u = speed[span]
         p_at, vectors = state_roots(system, np.array([point.speed]), np.array([point.frequency]))
+        work = work + WorkCounters(eigen_solves=1)
         nearest = int(np.argmin(np.abs(p_at[0] - 1j * point.frequency)))
         label = branch_label(
             first_number + len(branches), vectors[0, :, nearest], system.mass, system.dof_labels
@@ -118,4 +121,4 @@ def missed_families(
         freq = np.abs(roots.imag)
         branches.append(Branch(label, u, pk_damping(roots, u, b, scale), freq, freq * b / u))
         roots_of.append(roots)
-    return tuple(branches), roots_of
+    return tuple(branches), roots_of, work

@@ -11,14 +11,10 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from aeroflutter.flutter.arrays import readonly_array
+from aeroflutter.flutter.grids import KGrid, SpeedGrid
+
 __all__ = ["Branch", "FlutterPoint", "FlutterResult", "WorkCounters"]
-
-
-def readonly_array(a: NDArray[np.float64]) -> NDArray[np.float64]:
-    """A float copy of ``a`` that cannot be written (results and systems are immutable)."""
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -97,11 +93,29 @@ class FlutterPoint:
 
 @dataclass(frozen=True, slots=True)
 class WorkCounters:
-    """Work a solver did: batched eigen-solves (matrices), p-k iterations, root-finder calls."""
+    """Work a solver did.
+
+    Attributes
+    ----------
+    eigen_solves : int
+        Matrices whose eigenvalues were computed (a batch of n matrices counts n; the
+        determinant method's companion matrices and the 2x2 closed form count too).
+    iterations : int
+        p-k fixed-point iterations (batched over every speed and mode).
+    root_evaluations : int
+        Evaluations of a damping or residual function by the root finder.
+    """
 
     eigen_solves: int = 0
     iterations: int = 0
     root_evaluations: int = 0
+
+    def __add__(self, other: WorkCounters) -> WorkCounters:
+        return WorkCounters(
+            self.eigen_solves + other.eigen_solves,
+            self.iterations + other.iterations,
+            self.root_evaluations + other.root_evaluations,
+        )
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -123,6 +137,8 @@ class FlutterResult:
     warnings : tuple of str
         Numerical trouble and "no flutter in range".
     work : WorkCounters
+    grid : KGrid or SpeedGrid or None
+        The sweep the solver ran over (None only for results built by hand).
     """
 
     method: str
@@ -132,6 +148,7 @@ class FlutterResult:
     reference_semi_chord: float
     warnings: tuple[str, ...] = ()
     work: WorkCounters = field(default_factory=WorkCounters)
+    grid: KGrid | SpeedGrid | None = None
 
     @property
     def onsets(self) -> tuple[FlutterPoint, ...]:

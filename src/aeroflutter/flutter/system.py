@@ -7,20 +7,20 @@ In n generalized coordinates q, with harmonic motion ``q = q0 exp(i omega t)``::
 
 Solver contract
 ---------------
-Every solver in :data:`aeroflutter.flutter.METHODS` follows these rules:
+Every method in :data:`aeroflutter.flutter.SOLVERS` follows these rules:
 
-1. Its signature is ``solve(system, grid, *, options) -> FlutterResult``: ``grid`` is a
-   ``KGrid`` (k-method, determinant) or a ``SpeedGrid`` (p-k); options are keyword-only
-   and have defaults.
+1. It is a function ``(system, grid, options) -> SolverOutcome`` registered with its
+   grid type (``KGrid`` or ``SpeedGrid``) and its options type; ``solve`` checks both and
+   adds the shared epilogue (divergence, the common warnings, the grid).
 2. It sees only the :class:`GeneralizedSystem`: never the case file, the producer or the
    structure it came from. It imports nothing outside ``aeroflutter.flutter`` and
    ``aeroflutter.errors``.
-3. It returns a :class:`~aeroflutter.flutter.result.FlutterResult` whose branches are
-   followed by continuity (eigenvectors and eigenvalues), never by sorting.
-4. It counts its work (``eigen_solves``, ``iterations``) in ``FlutterResult.work``.
-5. Numerical trouble (no convergence, an ambiguous branch match, no flutter in range)
-   is a warning recorded in ``FlutterResult.warnings`` and issued as an
-   ``AeroflutterWarning``; it is not an exception.
+3. Its branches are followed by continuity (eigenvectors and eigenvalues), never by sorting.
+4. It counts its work honestly (every matrix eigen-solved, every iteration and root-finder
+   evaluation) in ``SolverOutcome.work``.
+5. Numerical trouble (no convergence, an ambiguous branch match) is a note in
+   ``SolverOutcome.notes``; ``solve`` records it in ``FlutterResult.warnings`` and issues
+   it as an ``AeroflutterWarning``. It is not an exception.
 6. It never prints, plots or writes files.
 """
 
@@ -34,9 +34,12 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from aeroflutter.errors import NumericalRangeError
-from aeroflutter.flutter.result import readonly_array
+from aeroflutter.flutter.arrays import readonly_array
 
-__all__ = ["AeroOperator", "GeneralizedSystem"]
+__all__ = ["DOF_TYPES", "AeroOperator", "GeneralizedSystem"]
+
+DOF_TYPES = ("bending", "torsion", "flap", "inplane", "axial", "coupled")
+"""The mode types a generalized coordinate can have."""
 
 AeroOperator = Callable[[NDArray[np.float64], float], NDArray[np.complex128]]
 """``Q(k, mach) -> (n_k, n, n)`` complex, generalized aerodynamic forces per unit q_inf."""
@@ -66,6 +69,9 @@ class GeneralizedSystem:
         air first stabilises it.
     dof_labels : tuple of str
         Name of each generalized coordinate (e.g. ``("h", "alpha")``).
+    dof_types : tuple of str
+        Mode type of each coordinate, one of :data:`DOF_TYPES` (``"coupled"`` when the
+        producer does not say): the in-vacuo modes are named after them.
     natural_frequencies : ndarray, shape (n,)
         In-vacuo natural frequencies, rad/s (computed from M and K).
     """
@@ -79,6 +85,7 @@ class GeneralizedSystem:
     mach: float = 0.0
     structural_damping: float = 0.0
     dof_labels: tuple[str, ...] = ()
+    dof_types: tuple[str, ...] = ()
     natural_frequencies: NDArray[np.float64] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -114,12 +121,16 @@ class GeneralizedSystem:
         labels = self.dof_labels or tuple(f"q{i + 1}" for i in range(n))
         if len(labels) != n:
             raise ValueError(f"dof_labels must have {n} entries")
+        types = self.dof_types or ("coupled",) * n
+        if len(types) != n or not set(types) <= set(DOF_TYPES):
+            raise ValueError(f"dof_types must be {n} of {DOF_TYPES}, got {types}")
         lam = scipy.linalg.eigh(k, m, eigvals_only=True)
         omega = np.sqrt(np.clip(lam, 0.0, None))
         object.__setattr__(self, "mass", m)
         object.__setattr__(self, "damping", b)
         object.__setattr__(self, "stiffness", k)
         object.__setattr__(self, "dof_labels", labels)
+        object.__setattr__(self, "dof_types", tuple(types))
         object.__setattr__(self, "natural_frequencies", readonly_array(omega))
 
     @property

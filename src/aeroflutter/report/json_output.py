@@ -1,63 +1,51 @@
-"""The JSON output of ``aeroflutter run --json`` (the JSON contract)."""
+"""The JSON output of ``aeroflutter run --json`` and ``aeroflutter modes --json`` (the
+JSON contract), from the assembly layer's plain results."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
-from aeroflutter.analysis import Analysis, finite_or_none, speed_indices
-from aeroflutter.flutter.system import GeneralizedSystem
+from aeroflutter.pipeline.result import Analysis, ModeEntry
 
-__all__ = ["analysis_to_json", "mode_entries"]
-
-_DOMINANT_SHARE = 0.8  # kinetic-energy share above which a mode takes its dominant DOF's type
-_TYPE_OF_LABEL = {"h": "bending", "alpha": "torsion", "beta": "flap"}
+__all__ = ["analysis_to_json", "finite_or_none", "modes_to_json"]
 
 
-def _dof_type(label: str) -> str:
-    if label in _TYPE_OF_LABEL:
-        return _TYPE_OF_LABEL[label]
-    head = label.split()[0] if label else ""
-    return head if head in ("bending", "torsion", "inplane", "axial", "coupled") else "coupled"
+def finite_or_none(value: float | None) -> float | None:
+    """JSON-safe float: None for missing or non-finite values."""
+    if value is None or not np.isfinite(value):
+        return None
+    return float(value)
 
 
-def mode_entries(system: GeneralizedSystem) -> list[dict[str, Any]]:
-    """In-vacuo modes of the system: frequency (rad/s), frequency_hz, type.
-
-    The type is the dominant generalized coordinate's (plunge -> bending, pitch ->
-    torsion, flap -> flap) when it holds more than 80 % of the modal kinetic energy,
-    else ``"coupled"``.
-    """
-    lam, vectors = scipy.linalg.eigh(system.stiffness, system.mass)
-    omega = np.sqrt(np.clip(lam, 0.0, None))
-    share = vectors * (system.mass @ vectors)  # (dof, mode): phi_i (M phi)_i
-    share = share / share.sum(axis=0, keepdims=True)
+def modes_to_json(modes: Iterable[ModeEntry]) -> list[dict[str, Any]]:
+    """Mode entries: ``frequency`` (rad/s), ``frequency_hz``, ``type``, and ``family`` and
+    ``generalized_mass`` where the producer knows them."""
     entries = []
-    for j in range(omega.size):
-        dominant = int(np.argmax(share[:, j]))
-        kind = (
-            _dof_type(system.dof_labels[dominant])
-            if share[dominant, j] > _DOMINANT_SHARE
-            else "coupled"
-        )
-        entries.append(
-            {
-                "frequency": float(omega[j]),
-                "frequency_hz": float(omega[j] / (2 * np.pi)),
-                "type": kind,
-            }
-        )
+    for mode in modes:
+        entry: dict[str, Any] = {
+            "frequency": mode.frequency,
+            "frequency_hz": mode.frequency / (2.0 * np.pi),
+            "type": mode.type,
+        }
+        if mode.family is not None:
+            entry["family"] = mode.family
+        if mode.generalized_mass is not None:
+            entry["generalized_mass"] = mode.generalized_mass
+        entries.append(entry)
     return entries
 
 
 def analysis_to_json(analysis: Analysis) -> dict[str, Any]:
     """The ``run --json`` object, plus ``divergence`` points and ``work``."""
-    result, case = analysis.result, analysis.case
+    result = analysis.result
     flutter = []
     for p in result.onsets:
-        pitch, plunge = speed_indices(case, p.speed)
+        pitch = plunge = None
+        if analysis.speed_scales is not None:
+            pitch, plunge = (p.speed / scale for scale in analysis.speed_scales)
         flutter.append(
             {
                 "speed": p.speed,
@@ -77,10 +65,10 @@ def analysis_to_json(analysis: Analysis) -> dict[str, Any]:
         if p.kind == "recovery"
     ]
     return {
-        "name": case.name,
-        "kind": "section" if type(case).__name__ == "SectionCase" else "wing",
+        "name": analysis.name,
+        "kind": analysis.kind,
         "method": result.method,
-        "modes": mode_entries(analysis.system),
+        "modes": modes_to_json(analysis.modes),
         "flutter": flutter,
         "critical": flutter[0] if flutter else None,
         "recoveries": recoveries,

@@ -12,11 +12,10 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import Literal
 
 import numpy as np
 
-from aeroflutter.errors import CaseError
 from aeroflutter.structure.analytic import uniform_cantilever_modes
 from aeroflutter.structure.beam import WingProperties
 from aeroflutter.structure.cantilever import deformation_energy_shares, solve_cantilever
@@ -24,10 +23,15 @@ from aeroflutter.structure.fe import assemble_beam
 from aeroflutter.structure.lumped import lumped_mass_modes
 from aeroflutter.structure.modes import Modes, make_modes, select_modes
 
-if TYPE_CHECKING:
-    from aeroflutter.cases.wing import WingCase
-
-__all__ = ["METHODS", "Method", "StructureOptions", "compute_modes", "fe_modes", "solve_modes"]
+__all__ = [
+    "METHODS",
+    "Method",
+    "ModeSelectionError",
+    "StructureOptions",
+    "compute_modes",
+    "fe_modes",
+    "solve_modes",
+]
 
 Method = Literal["euler-bernoulli", "timoshenko", "lumped-mass", "analytic", "modal"]
 
@@ -127,8 +131,7 @@ def _lumped(wing: WingProperties, options: StructureOptions) -> Modes:
 
 def _analytic(wing: WingProperties, options: StructureOptions) -> Modes:
     if not wing.is_uniform:
-        raise CaseError(
-            "structure.method",
+        raise ValueError(
             "'analytic' (thesis eq. 3.71) needs a uniform "
             "wing (constant properties, equal root and tip sections); use "
             "'euler-bernoulli', 'timoshenko' or 'lumped-mass'",
@@ -150,28 +153,20 @@ def solve_modes(wing: WingProperties, options: StructureOptions) -> Modes:
 
     Raises
     ------
-    CaseError
-        For method "modal" (read from files by the doublet-lattice wing, not computed
-        here) and for an analytic method on a non-uniform wing.
+    ValueError
+        For method "modal" (modes read from files, not computed) and for the analytic
+        method on a non-uniform wing.
     """
     if options.method not in METHODS:
-        raise CaseError(
-            "structure.method",
-            f"modes cannot be computed for method "
-            f"{options.method!r}: 'modal' data are read from modes_file / "
-            f"shapes_file by the doublet-lattice wing; computed methods are "
-            f"{sorted(METHODS)}",
+        raise ValueError(
+            f"modes cannot be computed for method {options.method!r}: 'modal' data are "
+            f"read from modes_file / shapes_file; computed methods are {sorted(METHODS)}"
         )
     return METHODS[options.method](wing, options)
 
 
-def compute_modes(case: WingCase) -> Modes:
-    """The modes a wing case uses: first ``bending_modes`` bending, then ``torsion_modes`` torsion.
-
-    Parameters
-    ----------
-    case : WingCase
-        A parsed wing case (:func:`aeroflutter.cases.wing.parse_wing_case`).
+def compute_modes(wing: WingProperties, options: StructureOptions) -> Modes:
+    """The modes a wing uses: first ``bending_modes`` bending, then ``torsion_modes`` torsion.
 
     Returns
     -------
@@ -180,19 +175,21 @@ def compute_modes(case: WingCase) -> Modes:
 
     Raises
     ------
-    CaseError
-        When the method cannot be computed or the model has fewer modes of a family than
-        asked (e.g. more than ``elements`` bending modes of the lumped-mass model).
+    ModeSelectionError
+        When the model has fewer modes of a family than asked (e.g. more than
+        ``elements`` bending modes of the lumped-mass model).
+    ValueError
+        When the method cannot be computed for this wing (:func:`solve_modes`).
     """
-    opts = case.structure
-    if case.wing is None:
-        raise CaseError("wing", "required key is missing (needed to compute modes)")
-    modes = solve_modes(case.wing, opts)
+    modes = solve_modes(wing, options)
     try:
-        return select_modes(modes, opts.bending_modes, opts.torsion_modes)
+        return select_modes(modes, options.bending_modes, options.torsion_modes)
     except ValueError as err:
-        raise CaseError(
-            "structure.bending_modes",
-            f"{err} from the {opts.method} model with elements = "
-            f"{opts.elements}; ask for fewer modes or more elements",
+        raise ModeSelectionError(
+            f"{err} from the {options.method} model with elements = "
+            f"{options.elements}; ask for fewer modes or more elements"
         ) from None
+
+
+class ModeSelectionError(ValueError):
+    """The computed spectrum holds fewer modes of a family than the case asks for."""

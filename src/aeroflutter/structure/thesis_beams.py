@@ -201,7 +201,8 @@ def modal_comparison_rows() -> list[ModalComparisonRow]:
             opts = replace(
                 case.structure, method=method, elements=elements, bending_modes=1, torsion_modes=1
             )
-            modes = compute_modes(replace(case, structure=opts))
+            assert case.wing is not None
+            modes = compute_modes(case.wing, opts)
             ours[method] = {
                 "bending": float(modes.frequency[0]),
                 "torsion": float(modes.frequency[1]),
@@ -256,13 +257,10 @@ def modal_report_sections(
     figures, fits = [], []
     for beam, label in BEAMS.items():
         case = load_beam_case(beam)
+        assert case.wing is not None
         modes = compute_modes(
-            replace(
-                case,
-                structure=replace(
-                    case.structure, method="timoshenko", bending_modes=2, torsion_modes=2
-                ),
-            )
+            case.wing,
+            replace(case.structure, method="timoshenko", bending_modes=2, torsion_modes=2),
         )
         name = f"modes_{beam}_beam.png"
         plot_mode_shapes(modes, out / name, title=f"{label}: Timoshenko, 200 elements")

@@ -11,13 +11,11 @@ from typing import Any
 import numpy as np
 
 from aeroflutter.aero.strip import StripOptions, strip_system
-from aeroflutter.analysis import Analysis, run_case, solver_grid
 from aeroflutter.cases.loader import parse_case
-from aeroflutter.flutter import solve
+from aeroflutter.pipeline import Analysis, run_case, solve_system, wing_modes
 from aeroflutter.report.document import ComparisonRow, ReportSection
 from aeroflutter.report.json_output import analysis_to_json
 from aeroflutter.report.plots import plot_study_map, plot_vg_vf
-from aeroflutter.structure import compute_modes
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.polyfit import polynomial_modes
 from aeroflutter.studies.thesis_wings import (
@@ -184,17 +182,17 @@ def _thesis_route_speed(beam: str, method: str) -> float | None:
     system = strip_system(
         case.wing, modes, density=case.flow.density, options=StripOptions(structural_mass="strips")
     )
-    result = solve(system, solver_grid(case.solver, system, "pk"), method="pk")
+    result = solve_system(case, system, "pk")
     return None if result.critical is None else result.critical.speed
 
 
 def _poly_route_speed(case: Any) -> float | None:
     """The thesis's route: 4th-order polynomial shapes, strip-integrated mass (eq. 3.66)."""
-    modes = polynomial_modes(compute_modes(case))
+    modes = polynomial_modes(wing_modes(case))
     system = strip_system(
         case.wing, modes, density=case.flow.density, options=StripOptions(structural_mass="strips")
     )
-    result = solve(system, solver_grid(case.solver, system, "pk"), method="pk")
+    result = solve_system(case, system, "pk")
     return None if result.critical is None else result.critical.speed
 
 

@@ -1,4 +1,4 @@
-"""A wing case with doublet-lattice aerodynamics: grid, modes on the boxes, system."""
+"""A wing case on the doublet lattice: planform, grid, modes on the boxes, system."""
 
 from __future__ import annotations
 
@@ -11,9 +11,8 @@ from aeroflutter.aero.strip import interpolate_beam_shapes, numbered_mode_labels
 from aeroflutter.cases.wing import Planform, WingCase
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
+from aeroflutter.pipeline.modes import modal_data, wing_modes
 from aeroflutter.resources import aero_table_memory, check_memory, spline_memory
-from aeroflutter.structure import compute_modes
-from aeroflutter.structure.modal_data import read_modal_data
 
 __all__ = ["dlm_wing_system", "wing_planform"]
 
@@ -41,12 +40,6 @@ def _grid(case: WingCase, planform: Planform) -> PanelGrid:
     )
 
 
-def _reference_semi_chord(case: WingCase, planform: Planform) -> float:
-    if case.aero.reference_semi_chord is not None:
-        return case.aero.reference_semi_chord
-    return 0.25 * (planform.root_chord + planform.tip_chord)  # mean semi-chord
-
-
 def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> GeneralizedSystem:
     """The doublet-lattice system of a wing case: modal data (plate spline) or beam modes."""
     if case.flow.density is None:
@@ -55,10 +48,7 @@ def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> Gener
     grid = _grid(case, planform)
     load, receiving = grid.load_points[:, :2], grid.receiving_points[:, :2]
     if case.structure.method == "modal":
-        modes_file, shapes_file = case.structure.modes_file, case.structure.shapes_file
-        if modes_file is None or shapes_file is None:
-            raise CaseError("structure.modes_file", 'method = "modal" needs both data files')
-        data = read_modal_data(modes_file, shapes_file)
+        data = modal_data(case)
         if memory_limit is not None:
             boxes = grid.area.size
             check_memory(
@@ -74,11 +64,11 @@ def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> Gener
             data.deflection @ g_load.T, data.deflection @ g_recv.T, data.deflection @ gx_recv.T
         )
         gm, omega = data.generalized_mass, data.frequency
-        labels = numbered_mode_labels(data.mode_type)
+        labels, types = numbered_mode_labels(data.mode_type), data.mode_type
     elif case.wing is None:
         raise CaseError("wing", "beam modes need the [wing] table")
     else:
-        beam = compute_modes(case)
+        beam = wing_modes(case)
         props_load = case.wing.evaluate(load[:, 1])
         props_recv = case.wing.evaluate(receiving[:, 1])
         mid = 0.5 * planform.root_chord + planform.root_leading_edge_x  # straight mid-chord
@@ -92,7 +82,7 @@ def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> Gener
         )
         modes = BoxModes(z_l, z_r, s_r)
         gm, omega = beam.generalized_mass, beam.frequency
-        labels = numbered_mode_labels(beam.mode_type)
+        labels, types = numbered_mode_labels(beam.mode_type), beam.mode_type
     return dlm_system(
         grid,
         modes,
@@ -100,7 +90,8 @@ def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> Gener
         stiffness=np.diag(gm * omega**2),
         density=case.flow.density,
         mach=case.flow.mach,
-        reference_semi_chord=_reference_semi_chord(case, planform),
+        reference_semi_chord=case.reference_semi_chord,
         structural_damping=case.solver.structural_damping or 0.0,
         dof_labels=labels,
+        dof_types=types,
     )

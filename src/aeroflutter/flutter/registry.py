@@ -1,0 +1,162 @@
+"""The solver registry: each flutter method is one entry (function, grid type, options type).
+
+A method's function takes ``(system, grid, options)`` and returns a :class:`SolverOutcome`
+(its branches, crossings, notes and work); :func:`solve` checks the grid and options
+types, runs it, and finishes every method the same way (the shared epilogue): the
+negligible-aerodynamics check, the "no flutter in range" note, the warnings, the static
+divergence speed and the grid, into one :class:`~aeroflutter.flutter.result.FlutterResult`.
+
+The case schema's ``[solver] method`` choices, the CLI's ``--method`` choices and the
+dispatch all read :data:`SOLVERS`, so a new method is one module and one line here.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from aeroflutter.errors import AeroflutterWarning
+from aeroflutter.flutter.checks import aero_to_structure_ratio, negligible_aero_note
+from aeroflutter.flutter.determinant import DeterminantOptions, determinant_method
+from aeroflutter.flutter.divergence import divergence_speed
+from aeroflutter.flutter.grids import KGrid, SpeedGrid
+from aeroflutter.flutter.kmethod import KOptions, k_method
+from aeroflutter.flutter.outcome import SolverOutcome
+from aeroflutter.flutter.pk import PKOptions, pk_method
+from aeroflutter.flutter.result import FlutterResult
+from aeroflutter.flutter.system import GeneralizedSystem
+
+__all__ = ["SOLVERS", "SolverSpec", "method_names", "solve"]
+
+
+@dataclass(frozen=True, slots=True)
+class SolverSpec:
+    """One flutter method: its function, the grid type it sweeps and its options type."""
+
+    name: str
+    function: Callable[[GeneralizedSystem, Any, Any], SolverOutcome]
+    grid_type: type[KGrid] | type[SpeedGrid]
+    options_type: type
+    summary: str
+
+
+SOLVERS: dict[str, SolverSpec] = {
+    spec.name: spec
+    for spec in (
+        SolverSpec("k", k_method, KGrid, KOptions, "V-g method with artificial damping"),
+        SolverSpec("pk", pk_method, SpeedGrid, PKOptions, "p-k method (Nastran PK)"),
+        SolverSpec(
+            "determinant", determinant_method, KGrid, DeterminantOptions, "classical determinant"
+        ),
+    )
+}
+"""Every flutter method by name."""
+
+
+def method_names() -> tuple[str, ...]:
+    """The registered method names, in registry order."""
+    return tuple(SOLVERS)
+
+
+def _spec(method: str | SolverSpec) -> SolverSpec:
+    if isinstance(method, SolverSpec):
+        return method
+    try:
+        return SOLVERS[method]
+    except KeyError:
+        raise ValueError(f"unknown method {method!r}; valid: {list(SOLVERS)}") from None
+
+
+def _grid(spec: SolverSpec, grid: Any) -> KGrid | SpeedGrid:
+    if isinstance(grid, spec.grid_type):
+        return grid
+    if isinstance(grid, KGrid | SpeedGrid):
+        raise TypeError(
+            f"the {spec.name} method sweeps a {spec.grid_type.__name__}, "
+            f"got a {type(grid).__name__}"
+        )
+    if isinstance(grid, np.ndarray | list | tuple):  # plain values: the method's own grid
+        return spec.grid_type(np.sort(np.asarray(grid, dtype=float)))
+    raise TypeError(
+        f"grid must be a {spec.grid_type.__name__} or an array, got {type(grid).__name__}"
+    )
+
+
+def solve(
+    system: GeneralizedSystem,
+    grid: KGrid | SpeedGrid | Any,
+    *,
+    method: str | SolverSpec = "k",
+    options: Any = None,
+) -> FlutterResult:
+    """Run one flutter method on ``system`` over ``grid``.
+
+    Parameters
+    ----------
+    system : GeneralizedSystem
+    grid : KGrid, SpeedGrid or array_like
+        The method's grid type (:attr:`SolverSpec.grid_type`); plain values are taken as
+        that type.
+    method : str or SolverSpec
+        A name in :data:`SOLVERS`, or a spec not registered there.
+    options : the method's options type, optional
+        Defaults to the options type's defaults.
+
+    Raises
+    ------
+    TypeError
+        When ``grid`` or ``options`` is of another method's type; the message names the
+        expected type.
+
+    Examples
+    --------
+    >>> from aeroflutter.structure.section import TypicalSection
+    >>> from aeroflutter.aero.section_model import typical_section_system
+    >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
+    >>> system = typical_section_system(s, density=0.002378)
+    >>> round(solve(system, KGrid.linspace(0.05, 1.0, 400), method="k").critical.speed, 1)
+    161.8
+    >>> solve(system, KGrid.linspace(0.05, 1.0, 40), method="k", options=PKOptions())
+    Traceback (most recent call last):
+    TypeError: the k method takes KOptions, got PKOptions
+    """
+    spec = _spec(method)
+    typed_grid = _grid(spec, grid)
+    if options is None:
+        options = spec.options_type()
+    elif not isinstance(options, spec.options_type):
+        raise TypeError(
+            f"the {spec.name} method takes {spec.options_type.__name__}, "
+            f"got {type(options).__name__}"
+        )
+    outcome = spec.function(system, typed_grid, options)
+    return _finish(system, typed_grid, spec.name, outcome)
+
+
+def _finish(
+    system: GeneralizedSystem, grid: KGrid | SpeedGrid, method: str, outcome: SolverOutcome
+) -> FlutterResult:
+    """The epilogue every method shares."""
+    if isinstance(grid, KGrid):
+        ratio = aero_to_structure_ratio(system, reduced_frequency=grid.reduced_frequency)
+    else:
+        ratio = aero_to_structure_ratio(system, speed=grid.speed)
+    notes = [*outcome.notes, *negligible_aero_note(ratio)]
+    if not any(p.kind == "onset" for p in outcome.flutter_points):
+        notes.append(f"no flutter onset in the swept range {grid.describe()}")
+    for note in notes:
+        warnings.warn(note, AeroflutterWarning, stacklevel=3)
+    return FlutterResult(
+        method=method,
+        branches=outcome.branches,
+        flutter_points=outcome.flutter_points,
+        divergence_speed=divergence_speed(system),
+        reference_semi_chord=system.reference_semi_chord,
+        warnings=tuple(notes),
+        work=outcome.work,
+        grid=grid,
+    )
