@@ -9,8 +9,8 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.analysis import run_case
-from aeroflutter.cases.common import FlowTable, GridTable, SolverTable
+from aeroflutter.pipeline import run_case
+from aeroflutter.cases.common import FlowTable, GridTable, SolverTable, solver_settings
 from aeroflutter.cases.section import SectionCase
 from aeroflutter.flutter import solve
 from aeroflutter.report.json_output import analysis_to_json
@@ -76,6 +76,6 @@ def test_k_and_pk_agree(section):
 @given(sections(), st.sampled_from(["k", "pk", "determinant"]))
 def test_output_is_finite_json(section, method):
     solver = SolverTable(method=method, reduced_frequency=GridTable(min=0.02, max=3.0, count=300))
-    case = SectionCase("random", section, FlowTable(), solver)
+    case = SectionCase("random", section, FlowTable(), solver_settings(solver))
     data = analysis_to_json(run_case(case))
     json.dumps(data, allow_nan=False)  # raises on NaN or infinity

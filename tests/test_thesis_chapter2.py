@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.flutter import METHODS, solve
+from aeroflutter.flutter import SOLVERS, solve
 from aeroflutter.flutter.divergence import divergence_speed
 from aeroflutter.structure.section import TypicalSection
 
@@ -28,7 +28,7 @@ def _grid(method, speeds):
     return GRIDS.get(method, speeds)
 
 
-@pytest.mark.parametrize("method", sorted(METHODS))
+@pytest.mark.parametrize("method", sorted(SOLVERS))
 def test_fung_flutter_speed(fung_system, method):
     r = solve(fung_system, _grid(method, np.linspace(50.0, 400.0, 200)), method=method)
     assert r.critical is not None
@@ -39,7 +39,7 @@ def test_fung_flutter_speed(fung_system, method):
 def test_fung_methods_agree(fung_system):
     speeds = [
         solve(fung_system, _grid(m, np.linspace(50.0, 400.0, 200)), method=m).critical.speed
-        for m in METHODS
+        for m in SOLVERS
     ]
     assert (max(speeds) - min(speeds)) / min(speeds) < AGREEMENT_TOL
 

@@ -61,7 +61,7 @@ def test_thesis_sec_4_4_timoshenko_polynomials_reproduced():
     data = load_thesis_modes()
     for beam in ("uniform", "tapered"):
         case = load_beam_case(beam)
-        modes = compute_modes(replace(case, structure=replace(case.structure, method="timoshenko")))
+        modes = compute_modes(case.wing, replace(case.structure, method="timoshenko"))
         ours = shape_polynomials(modes)
         np.testing.assert_allclose(
             ours[0], data[beam]["timoshenko"]["f_w"], rtol=POLY_RTOL, atol=2e-6

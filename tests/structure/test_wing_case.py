@@ -12,7 +12,7 @@ import pytest
 
 from aeroflutter.cases.wing import parse_wing_case
 from aeroflutter.errors import CaseError
-from aeroflutter.structure import compute_modes
+from aeroflutter.pipeline import wing_modes
 
 BASE = {
     "kind": "wing",
@@ -71,7 +71,7 @@ def test_builtin_beams_parse_and_solve():
         case = parse_wing_case(tomllib.loads(res.read_text()), base_dir=Path("."))
         assert case.structure.method == "euler-bernoulli" and case.structure.elements == 200
         assert case.flow.density == 1.225 and case.aero.model == "strip"
-        modes = compute_modes(case)
+        modes = wing_modes(case)
         assert modes.family == ("bending", "torsion")
 
 
@@ -213,14 +213,14 @@ def test_modal_method_validates_files(tmp_path):
     assert case.wing is None and case.structure.modes_file == tmp_path / "modes.csv"
     assert case.aero.planform.tip_chord == 0.3682
     with pytest.raises(CaseError) as err:
-        compute_modes(case)
+        wing_modes(case)
     assert err.value.field == "wing"
 
 
 def test_too_many_modes_for_lumped_model():
     doc = edit(BASE, "structure", {"method": "lumped-mass", "elements": 3, "bending_modes": 5})
     with pytest.raises(CaseError) as err:
-        compute_modes(parse(doc))
+        wing_modes(parse(doc))
     assert err.value.field == "structure.bending_modes"
 
 
@@ -228,5 +228,5 @@ def test_analytic_needs_uniform_wing():
     doc = edit(BASE, "structure.method", "analytic")
     doc = edit(doc, "wing.properties.chord", {"stations": [0.0, 1.0], "values": [1.0, 0.5]})
     with pytest.raises(CaseError) as err:
-        compute_modes(parse(doc))
+        wing_modes(parse(doc))
     assert err.value.field == "structure.method"

@@ -35,8 +35,7 @@ __all__ = [
     "validation_error_to_case_error",
 ]
 
-MethodName = Literal[method_names()]  # type: ignore[valid-type]
-"""The ``[solver] method`` choices: every method of the solver registry."""
+
 
 
 def _check_magnitude(value: Any) -> Any:
@@ -102,7 +101,7 @@ K_RANGE = (1e-4, 100.0)
 class SolverTable(StrictModel):
     """``[solver]``: method, Theodorsen variant and the k / speed grids."""
 
-    method: MethodName = "k"  # type: ignore[valid-type]
+    method: str = Field(default="k", description="a method of the solver registry")
     theodorsen: Literal["exact", "jones", "one-pole"] = "exact"
     reduced_frequency: GridTable | None = None
     speed: GridTable | None = None
@@ -111,6 +110,15 @@ class SolverTable(StrictModel):
     )
     tolerance: float = Field(default=1e-8, ge=1e-14, lt=1e-2, description="[1e-14, 1e-2)")
     max_iterations: int = Field(default=60, ge=1, le=10_000)
+
+    @field_validator("method", mode="after")
+    @classmethod
+    def _registered_method(cls, name: str) -> str:
+        names = method_names()
+        if name not in names:
+            choices = ", ".join(repr(n) for n in names[:-1]) + f" or {names[-1]!r}"
+            raise ValueError(f"must be one of {choices}, got {name!r}")
+        return name
 
     @field_validator("reduced_frequency", mode="after")
     @classmethod

@@ -27,7 +27,7 @@ from aeroflutter.flutter.grids import KGrid, SpeedGrid
 from aeroflutter.flutter.kmethod import KOptions, k_method
 from aeroflutter.flutter.outcome import SolverOutcome
 from aeroflutter.flutter.pk import PKOptions, pk_method
-from aeroflutter.flutter.result import FlutterResult
+from aeroflutter.flutter.result import FlutterResult, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 
 __all__ = ["SOLVERS", "SolverSpec", "method_names", "solve"]
@@ -157,6 +157,6 @@ def _finish(
         divergence_speed=divergence_speed(system),
         reference_semi_chord=system.reference_semi_chord,
         warnings=tuple(notes),
-        work=outcome.work,
+        work=outcome.work + WorkCounters(eigen_solves=1),  # the divergence eigenproblem
         grid=grid,
     )
