@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aeroflutter.pipeline import run_case
 from aeroflutter.cases.loader import load_case, parse_case
 from aeroflutter.errors import AeroflutterWarning
 from aeroflutter.flutter import GeneralizedSystem, solve
+from aeroflutter.pipeline import run_case
 
 BUILTIN = Path(__file__).resolve().parents[1] / "src" / "aeroflutter" / "cases" / "builtin"
 AGREEMENT = 0.005  # relative, in flutter speed

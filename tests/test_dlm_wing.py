@@ -12,9 +12,9 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from aeroflutter.pipeline import build_system, run_case
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.flutter import solve
+from aeroflutter.pipeline import build_system, run_case
 from aeroflutter.studies.thesis_wings import NASTRAN_PK, agard_case_data, beam_case_data
 
 AGARD = str(resources.files("aeroflutter.cases").joinpath("builtin", "agard445"))

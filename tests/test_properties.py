@@ -9,10 +9,10 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.pipeline import run_case
 from aeroflutter.cases.common import FlowTable, GridTable, SolverTable, solver_settings
 from aeroflutter.cases.section import SectionCase
 from aeroflutter.flutter import solve
+from aeroflutter.pipeline import run_case
 from aeroflutter.report.json_output import analysis_to_json
 from aeroflutter.structure.section import TypicalSection
 

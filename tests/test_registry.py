@@ -16,9 +16,9 @@ from aeroflutter.flutter import (
     SolverSpec,
     SpeedGrid,
     WorkCounters,
+    kmethod,
     solve,
 )
-from aeroflutter.flutter import kmethod
 from aeroflutter.flutter.result import FlutterPoint
 from aeroflutter.pipeline import run_case
 

@@ -14,9 +14,9 @@ from scipy.integrate import quad
 from aeroflutter.aero.section_model import typical_section_system
 from aeroflutter.aero.strip import StripOptions, strip_system
 from aeroflutter.aero.theodorsen import section_aero_k2, theodorsen_exact
-from aeroflutter.pipeline import run_case
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.flutter import solve
+from aeroflutter.pipeline import run_case
 from aeroflutter.structure import WingProperties, select_modes, uniform_cantilever_modes
 from aeroflutter.structure.analytic import cantilever_bending_roots, cantilever_bending_shape
 from aeroflutter.structure.modes import Modes

@@ -36,8 +36,6 @@ __all__ = [
 ]
 
 
-
-
 def _check_magnitude(value: Any) -> Any:
     if isinstance(value, float):
         if value != 0.0 and not 1.0 / MAGNITUDE_LIMIT <= abs(value) <= MAGNITUDE_LIMIT:
