@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from aeroflutter.analysis import run_case
+
 from aeroflutter.cases.loader import load_case, parse_case
 from aeroflutter.errors import AeroflutterWarning
 from aeroflutter.flutter import GeneralizedSystem, solve

@@ -11,8 +11,8 @@ from importlib import resources
 
 import numpy as np
 import pytest
-
 from aeroflutter.analysis import build_system, run_case
+
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.flutter import solve
 from aeroflutter.studies.thesis_wings import NASTRAN_PK, agard_case_data, beam_case_data

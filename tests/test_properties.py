@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 
 import numpy as np
+from aeroflutter.analysis import run_case
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.analysis import run_case
 from aeroflutter.cases.common import FlowTable, GridTable, SolverTable
 from aeroflutter.cases.section import SectionCase
 from aeroflutter.flutter import solve

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from aeroflutter.analysis import run_case
 from scipy.integrate import quad
 
 from aeroflutter.aero.section_model import typical_section_system
 from aeroflutter.aero.strip import StripOptions, strip_system
 from aeroflutter.aero.theodorsen import section_aero_k2, theodorsen_exact
-from aeroflutter.analysis import run_case
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.flutter import solve
 from aeroflutter.structure import WingProperties, select_modes, uniform_cantilever_modes

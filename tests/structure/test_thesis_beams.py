@@ -8,10 +8,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from aeroflutter.structure.thesis_beams import (
+from aeroflutter.studies.beam_modes import (
+    load_beam_case,
     load_thesis_modes,
     modal_comparison_rows,
 )
+from aeroflutter.studies.data import fill
 
 # Acceptance (issue 3): beam-element frequencies within 0.3 % of docs/thesis-inputs.md.
 THESIS_RTOL = 3e-3
@@ -28,7 +30,9 @@ def rows():
 
 def test_sixteen_rows_with_notes(rows):
     assert len(rows) == 16
-    assert all(r.note and r.note.endswith(".") for r in rows)
+    assert all(fill(r.note, r.values).endswith(".") for r in rows)
+    # every value a note quotes was computed
+    assert all(v is not None for r in rows for k, v in r.values if "{" + k in r.note)
     assert {r.case for r in rows} == {"uniform beam", "double-tapered beam"}
 
 
@@ -56,12 +60,11 @@ def test_thesis_sec_4_4_timoshenko_polynomials_reproduced():
     from dataclasses import replace
 
     from aeroflutter.structure import compute_modes, shape_polynomials
-    from aeroflutter.structure.thesis_beams import load_beam_case
 
     data = load_thesis_modes()
     for beam in ("uniform", "tapered"):
         case = load_beam_case(beam)
-        modes = compute_modes(replace(case, structure=replace(case.structure, method="timoshenko")))
+        modes = compute_modes(case.wing, replace(case.structure, method="timoshenko"))
         ours = shape_polynomials(modes)
         np.testing.assert_allclose(
             ours[0], data[beam]["timoshenko"]["f_w"], rtol=POLY_RTOL, atol=2e-6

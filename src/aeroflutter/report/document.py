@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import base64
 import html
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -158,6 +158,3 @@ def write_report(folder: Path, title: str, sections: Sequence[ReportSection]) ->
     parts.append("</body></html>")
     (folder / "report.md").write_text("\n".join(md), encoding="utf-8")
     (folder / "report.html").write_text("".join(parts), encoding="utf-8")
-
-
-Writer = Callable[[Path], None]

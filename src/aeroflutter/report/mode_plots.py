@@ -1,27 +1,29 @@
 """Plot of mode shapes: deflection w(y) and twist theta(y) of each mode, labelled.
 
-Drawn on a bare :class:`matplotlib.figure.Figure` with the Agg canvas, so that no pyplot
-state or global backend setting is touched.
+Drawn on a bare :class:`matplotlib.figure.Figure`, so that no pyplot state or global
+backend setting is touched.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from aeroflutter.report.plot_data import ModeShapes, mode_shapes
 from aeroflutter.structure.modes import Modes
 
 __all__ = ["plot_mode_shapes"]
 
 
-def plot_mode_shapes(modes: Modes, path: str | Path, *, title: str | None = None) -> Path:
+def plot_mode_shapes(
+    modes: Modes | ModeShapes, path: str | Path, *, title: str | None = None
+) -> Path:
     """Draw u_z(y) (left) and rot_y(y) (right) of every mode in ``modes`` into ``path``.
 
     Parameters
     ----------
-    modes : Modes
+    modes : Modes or ModeShapes
         Typically the selected modes of a case (:func:`~aeroflutter.structure.compute_modes`).
     path : str or Path
         Output image; the format follows the suffix (``.png``, ``.svg``, ``.pdf``).
@@ -34,15 +36,13 @@ def plot_mode_shapes(modes: Modes, path: str | Path, *, title: str | None = None
         The file written.
     """
     path = Path(path)
+    data = modes if isinstance(modes, ModeShapes) else mode_shapes(modes)
     fig = Figure(figsize=(10.0, 4.8))
-    FigureCanvasAgg(fig)
     ax_w, ax_t = fig.subplots(1, 2, sharex=True)
-    for i, (w, f_hz, kind) in enumerate(
-        zip(modes.frequency, modes.frequency_hz, modes.mode_type, strict=True)
-    ):
-        label = f"mode {i + 1}: {kind}, {w:.4g} rad/s ({f_hz:.4g} Hz)"
-        ax_w.plot(modes.y, modes.deflection[i], label=label)
-        ax_t.plot(modes.y, modes.twist[i], label=label)
+    for i, m in enumerate(data.modes):
+        label = f"mode {i + 1}: {m.kind}, {m.frequency:.4g} rad/s ({m.frequency_hz:.4g} Hz)"
+        ax_w.plot(data.y, m.deflection, label=label)
+        ax_t.plot(data.y, m.twist, label=label)
     ax_w.set_title("out-of-plane deflection $u_z$")
     ax_t.set_title(r"twist $\theta = rot_y$ (nose-up)")
     for ax in (ax_w, ax_t):
@@ -52,7 +52,7 @@ def plot_mode_shapes(modes: Modes, path: str | Path, *, title: str | None = None
     ax_w.set_ylabel("normalised shape")
     handles, labels = ax_w.get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize="small")
-    fig.suptitle(title or f"Mode shapes ({modes.method})", parse_math=False)
+    fig.suptitle(title or f"Mode shapes ({data.method})", parse_math=False)
     rows = (len(labels) + 1) // 2
     fig.tight_layout(rect=(0.0, 0.05 + 0.045 * rows, 1.0, 1.0))
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -19,8 +19,9 @@ from __future__ import annotations
 import copy
 from typing import Any
 
+from aeroflutter.studies.references import agard_planform, agard_reference_semi_chord, nastran_pk
+
 __all__ = [
-    "AGARD_PLANFORM",
     "ASPECT_RATIOS",
     "CHAPTER4_BEAMS",
     "NASTRAN_PK",
@@ -41,10 +42,8 @@ CHAPTER4_BEAMS = {  # reconstructed dimensions (m), docs/thesis-inputs.md
     "tapered": {"root": (1.0, 0.010), "tip": (0.5, 0.005)},
 }
 
-NASTRAN_PK = {  # thesis figures 4.35 and 4.51, interpolated at zero damping
-    "uniform": {"speed": 60.2, "frequency_hz": 3.3, "reference_semi_chord": 0.5},
-    "tapered": {"speed": 53.7, "frequency_hz": 6.0, "reference_semi_chord": 0.3125},
-}
+NASTRAN_PK = {beam: nastran_pk(beam) for beam in CHAPTER4_BEAMS}
+"""The thesis's Nastran p-k flutter points (``thesis_chapter4_nastran.toml``)."""
 
 _SOLVER = {
     "reduced_frequency": {"min": 0.005, "max": 3.0, "count": 600},
@@ -133,15 +132,6 @@ def beam_case_data(
     )
 
 
-AGARD_PLANFORM = {  # the grid of the modal data (cases/builtin/agard445/planform.json)
-    "root_chord": 0.557784,
-    "tip_chord": 0.368198,
-    "semi_span": 0.762,
-    "root_leading_edge_x": 0.0,
-    "tip_leading_edge_x": 0.809396,
-}
-
-
 def agard_case_data(
     mach: float, density: float, *, base: str, chordwise_boxes: int = 8, spanwise_boxes: int = 16
 ) -> dict[str, Any]:
@@ -159,10 +149,10 @@ def agard_case_data(
         },
         "aero": {
             "model": "dlm",
-            "planform": dict(AGARD_PLANFORM),
+            "planform": agard_planform(),
             "chordwise_boxes": chordwise_boxes,
             "spanwise_boxes": spanwise_boxes,
-            "reference_semi_chord": 0.27935,
+            "reference_semi_chord": agard_reference_semi_chord(),
         },
         "flow": {"density": density, "mach": mach},
         "solver": {"method": "pk", "speed": {"min": 50.0, "max": 450.0, "count": 81}},

@@ -1,0 +1,58 @@
+"""Render study results (:mod:`aeroflutter.studies.data`): fill the text templates from
+the computed values and draw the plots. Runs no solver."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+
+from aeroflutter.report.document import ComparisonRow, ReportSection
+from aeroflutter.report.mode_plots import plot_mode_shapes
+from aeroflutter.report.plots import plot_study_map, plot_vg_vf
+from aeroflutter.studies.data import MapPlot, ModePlot, Plot, Row, Section, StudyResult, fill
+
+__all__ = ["render_sections"]
+
+
+def _row(row: Row) -> ComparisonRow:
+    return ComparisonRow(
+        row.case,
+        row.quantity,
+        row.reference,
+        row.thesis,
+        row.aeroflutter,
+        fill(row.note, row.values),
+    )
+
+
+def _draw(plot: Plot, out: Path) -> str:
+    path = out / plot.file
+    if isinstance(plot, MapPlot):
+        plot_study_map(
+            plot.values,
+            plot.rows,
+            plot.columns,
+            path,
+            title=plot.title,
+            row_label=plot.row_label,
+            column_label=plot.column_label,
+        )
+    elif isinstance(plot, ModePlot):
+        plot_mode_shapes(plot.shapes, path, title=plot.title)
+    else:
+        plot_vg_vf(plot.curves, path, title=plot.title, speed_label=plot.speed_label)
+    return plot.file
+
+
+def _section(section: Section, out: Path) -> ReportSection:
+    return ReportSection(
+        section.heading,
+        tuple(fill(p, section.values) for p in section.paragraphs),
+        tuple(_row(r) for r in section.rows),
+        tuple(_draw(p, out) for p in section.plots),
+    )
+
+
+def render_sections(studies: Iterable[StudyResult], out: Path) -> list[ReportSection]:
+    """The report sections of ``studies``, their figures drawn into ``out``."""
+    return [_section(s, out) for study in studies for s in study.sections]

@@ -1,0 +1,127 @@
+"""Thesis chapter 3: the nine rectangular strip-theory wings (k vs p-k, mode counts)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aeroflutter.cases.loader import parse_case
+from aeroflutter.pipeline import run_case
+from aeroflutter.report.json_output import analysis_to_json
+from aeroflutter.studies.data import (
+    MapPlot,
+    Progress,
+    Row,
+    Section,
+    StudyResult,
+    critical_frequency_hz,
+    critical_speed,
+    quiet,
+    vg_plot,
+)
+from aeroflutter.studies.thesis_wings import SEA_LEVEL_DENSITY, nine_wing_case_data
+
+__all__ = ["NineWingStudy", "compute_nine_wings"]
+
+
+@dataclass(frozen=True, slots=True)
+class NineWingStudy:
+    """The AR x TR wings; ``mode_counts`` n give n bending + n torsion modes (the first
+    is the reference of the mode-count table)."""
+
+    aspect_ratios: tuple[float, ...]
+    thickness_ratios: tuple[float, ...]
+    mode_counts: tuple[int, ...] = (1, 2, 3)
+
+
+_TEXT = (
+    "Nine rectangular aluminium wings of 1 m chord (thesis section 3.5, after Berci & "
+    "Cavallaro 2018): analytic cantilever modes (eq. 3.71, plate bending stiffness eq. "
+    "3.67), strip theory with the exact Theodorsen function, sea-level air ({density:g} "
+    "kg/m^3; the source's density is not in the thesis). The thesis prints no flutter "
+    "speeds for these wings (its figures 3.4-3.23 are not in the text), so the table "
+    "compares the two solvers: reference = k-method, aeroflutter = p-k."
+)
+_COUNTS = "Effect of more assumed modes: reference = {n} bending + {n} torsion mode."
+
+
+def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> StudyResult:
+    """k and p-k on each wing, the mode-count rows, the V-g plots and the speed map."""
+    rows: list[Row] = []
+    count_rows: list[Row] = []
+    plots = []
+    results = []
+    speed_map = np.full((len(spec.aspect_ratios), len(spec.thickness_ratios)), np.nan)
+    base, *more_counts = spec.mode_counts
+    for i, ar in enumerate(spec.aspect_ratios):
+        for j, tr in enumerate(spec.thickness_ratios):
+            case = parse_case(nine_wing_case_data(ar, tr, bending=base, torsion=base))
+            progress(f"  {case.name}: k and p-k")
+            k_run = run_case(case, method="k")
+            pk_run = run_case(case, method="pk")
+            tag = f"ar{ar:g}_tr{tr:g}".replace(".", "p")
+            results.append((f"chapter3/{tag}/k", analysis_to_json(k_run)))
+            results.append((f"chapter3/{tag}/pk", analysis_to_json(pk_run)))
+            u_k, u_pk = critical_speed(k_run), critical_speed(pk_run)
+            speed_map[i, j] = np.nan if u_pk is None else u_pk
+            rows.append(
+                Row(
+                    case.name,
+                    "flutter speed [m/s]: p-k vs k",
+                    u_k,
+                    None,
+                    u_pk,
+                    "k-method {u_k} m/s",
+                    (("u_k", None if u_k is None else round(u_k, 2)),),
+                )
+            )
+            rows.append(
+                Row(
+                    case.name,
+                    "flutter frequency [Hz]: p-k vs k",
+                    critical_frequency_hz(k_run),
+                    None,
+                    critical_frequency_hz(pk_run),
+                )
+            )
+            plots.append(
+                vg_plot(
+                    pk_run, f"chapter3_{tag}_pk.png", f"{case.name}: p-k, strip theory", "U [m/s]"
+                )
+            )
+            for n in more_counts:
+                more = run_case(
+                    parse_case(nine_wing_case_data(ar, tr, bending=n, torsion=n)), method="k"
+                )
+                count_rows.append(
+                    Row(
+                        case.name,
+                        f"k-method speed, {n}+{n} vs {base}+{base} modes",
+                        u_k,
+                        None,
+                        critical_speed(more),
+                    )
+                )
+    speed_plot = MapPlot(
+        "chapter3_map.png",
+        "p-k flutter speed [m/s], strip theory",
+        tuple(tuple(float(v) for v in row) for row in speed_map),
+        tuple(spec.aspect_ratios),
+        tuple(spec.thickness_ratios),
+        "aspect ratio",
+        "thickness ratio",
+    )
+    return StudyResult(
+        (
+            Section(
+                "Chapter 3: nine strip-theory wings (k vs p-k)",
+                (_TEXT,),
+                (("density", SEA_LEVEL_DENSITY),),
+                tuple(rows),
+                (speed_plot, *plots),
+            ),
+            Section("Chapter 3: number of modes", (_COUNTS,), (("n", base),), tuple(count_rows)),
+        ),
+        tuple(results),
+    )

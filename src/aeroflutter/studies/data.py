@@ -1,0 +1,149 @@
+"""What a study returns: plain frozen data (strings, floats, tuples), picklable, ready to
+be shipped to another process and rendered by :mod:`aeroflutter.report.studies`.
+
+Prose is carried as templates (:meth:`str.format` fields) beside the values that fill
+them, so that no computed number is ever typed into text.
+"""
+
+from __future__ import annotations
+
+import string
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from aeroflutter.pipeline import Analysis
+from aeroflutter.report.plot_data import ModeShapes, VgCurves, vg_curves
+
+__all__ = [
+    "MapPlot",
+    "ModePlot",
+    "Plot",
+    "Progress",
+    "Row",
+    "Section",
+    "StudyResult",
+    "Value",
+    "Values",
+    "VgPlot",
+    "critical_frequency_hz",
+    "critical_speed",
+    "fill",
+    "quiet",
+    "vg_plot",
+]
+
+Value = float | str | None
+Values = tuple[tuple[str, Value], ...]
+Progress = Callable[[str], None]
+
+
+def quiet(message: str) -> None:
+    """A progress callback that says nothing."""
+
+
+@dataclass(frozen=True, slots=True)
+class Row:
+    """One comparison line: case, quantity, the reference (published or computed), the
+    thesis's value, ours; ``note`` is a template filled from ``values``."""
+
+    case: str
+    quantity: str
+    reference: float | None
+    thesis: float | None
+    aeroflutter: float | None
+    note: str = ""
+    values: Values = ()
+
+
+@dataclass(frozen=True, slots=True)
+class VgPlot:
+    """A V-g / V-f plot to draw into ``file``."""
+
+    file: str
+    title: str
+    speed_label: str
+    curves: VgCurves
+
+
+@dataclass(frozen=True, slots=True)
+class MapPlot:
+    """A colour map of a (rows x columns) study to draw into ``file``; NaN = no value."""
+
+    file: str
+    title: str
+    values: tuple[tuple[float, ...], ...]
+    rows: tuple[float, ...]
+    columns: tuple[float, ...]
+    row_label: str
+    column_label: str
+
+
+@dataclass(frozen=True, slots=True)
+class ModePlot:
+    """A mode-shape plot to draw into ``file``."""
+
+    file: str
+    title: str
+    shapes: ModeShapes
+
+
+Plot = VgPlot | MapPlot | ModePlot
+
+
+@dataclass(frozen=True, slots=True)
+class Section:
+    """A report section: heading, paragraph templates filled from ``values``, rows, plots
+    (the figures, in order)."""
+
+    heading: str
+    paragraphs: tuple[str, ...] = ()
+    values: Values = ()
+    rows: tuple[Row, ...] = ()
+    plots: tuple[Plot, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class StudyResult:
+    """A study's output: its report sections and its results.json entries, in order."""
+
+    sections: tuple[Section, ...]
+    results: tuple[tuple[str, Any], ...] = ()
+
+
+def critical_speed(analysis: Analysis) -> float | None:
+    """Speed of the lowest flutter onset, None without one."""
+    crit = analysis.result.critical
+    return None if crit is None else crit.speed
+
+
+def critical_frequency_hz(analysis: Analysis) -> float | None:
+    """Frequency (Hz) of the lowest flutter onset, None without one."""
+    crit = analysis.result.critical
+    return None if crit is None else crit.frequency_hz
+
+
+def vg_plot(analysis: Analysis, file: str, title: str, speed_label: str) -> VgPlot:
+    """The V-g / V-f plot of a solved case."""
+    return VgPlot(file, title, speed_label, vg_curves(analysis.result))
+
+
+class _Formatter(string.Formatter):
+    """:meth:`str.format` where a missing value (None) reads ``-`` whatever its spec,
+    and the conversion ``!m`` takes the magnitude (``{x!m:.2f}``)."""
+
+    def convert_field(self, value: Any, conversion: str | None) -> Any:
+        if conversion == "m":
+            return None if value is None else abs(value)
+        return super().convert_field(value, conversion)
+
+    def format_field(self, value: Any, format_spec: str) -> str:
+        return "-" if value is None else super().format_field(value, format_spec)
+
+
+_FORMATTER = _Formatter()
+
+
+def fill(template: str, values: Values | Mapping[str, Any]) -> str:
+    """``template`` with its ``{name:spec}`` fields filled from ``values``."""
+    return _FORMATTER.vformat(template, (), dict(values))
