@@ -13,7 +13,7 @@ from aeroflutter.cases.common import FlowTable, GridTable, SolverTable, solver_s
 from aeroflutter.cases.section import SectionCase
 from aeroflutter.flutter import solve
 from aeroflutter.pipeline import run_case
-from aeroflutter.report.json_output import analysis_to_json
+from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.structure.section import TypicalSection
 
 SCALING_TOL = 1e-6  # a change of units is exact up to the root finder's tolerance

@@ -7,6 +7,7 @@ import pytest
 
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.cli import main
+from aeroflutter.errors import AeroflutterWarning
 from aeroflutter.flutter import (
     SOLVERS,
     KGrid,
@@ -70,7 +71,8 @@ def test_a_new_method_is_one_function_and_one_registry_line(monkeypatch, fung_sy
     grid = KGrid.linspace(0.1, 2.0, 20)
     expected = float(fung_system.natural_frequencies[-1]) * fung_system.reference_semi_chord / 2.0
     # the dispatch, with the shared epilogue (divergence, warnings, grid)
-    result = solve(fung_system, grid, method="toy")
+    with pytest.warns(AeroflutterWarning, match="toy"):
+        result = solve(fung_system, grid, method="toy")
     assert result.method == "toy" and result.grid is grid
     assert result.critical.speed == pytest.approx(expected, rel=1e-12)
     assert result.divergence_speed == solve(fung_system, grid, method="k").divergence_speed
@@ -81,7 +83,8 @@ def test_a_new_method_is_one_function_and_one_registry_line(monkeypatch, fung_sy
             "solver": {"method": "toy", "reduced_frequency": {"min": 0.1, "max": 2.0, "count": 20}},
         }
     )
-    run = run_case(case)
+    with pytest.warns(AeroflutterWarning, match="toy"):
+        run = run_case(case)
     top = float(run.system.natural_frequencies[-1]) * run.system.reference_semi_chord / 2.0
     assert run.result.method == "toy"
     assert run.result.critical.speed == pytest.approx(top, rel=1e-12)

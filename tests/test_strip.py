@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from aeroflutter.analysis import run_case
 from scipy.integrate import quad
 
 from aeroflutter.aero.section_model import typical_section_system

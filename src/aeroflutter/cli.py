@@ -67,7 +67,7 @@ def _parser() -> argparse.ArgumentParser:
 def _run(args: argparse.Namespace) -> int:
     from aeroflutter.cases.loader import load_case
     from aeroflutter.pipeline import run_case
-    from aeroflutter.report.json_output import analysis_to_json
+    from aeroflutter.records.json_record import analysis_to_json
 
     limit = memory_limit(args.memory_limit)
     if args.out is not None:
@@ -138,7 +138,7 @@ def _modes(args: argparse.Namespace) -> int:
     from aeroflutter.cases.loader import load_case
     from aeroflutter.cases.wing import WingCase
     from aeroflutter.pipeline import case_mode_entries, structure_memory
-    from aeroflutter.report.json_output import modes_to_json
+    from aeroflutter.records.json_record import modes_to_json
 
     limit = memory_limit(args.memory_limit)
     if args.out is not None:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from aeroflutter.report.plot_data import ModeShapes, mode_shapes
+from aeroflutter.records.plot_data import ModeShapes, mode_shapes
 from aeroflutter.structure.modes import Modes
 
 __all__ = ["plot_mode_shapes"]

@@ -12,7 +12,7 @@ from matplotlib import colormaps
 from matplotlib.figure import Figure
 
 from aeroflutter.flutter.result import FlutterResult
-from aeroflutter.report.plot_data import VgCurves, vg_curves
+from aeroflutter.records.plot_data import VgCurves, vg_curves
 
 __all__ = ["plot_study_map", "plot_vg_vf", "save_figure"]
 
@@ -30,7 +30,7 @@ def plot_vg_vf(
     One colour and legend entry per branch, the zero-damping line, each flutter onset
     marked and labelled with its speed and frequency. The determinant method has no
     branches; its flutter points are marked alone. The speed axis spans the result's
-    grid (:func:`~aeroflutter.report.plot_data.vg_curves`).
+    grid (:func:`~aeroflutter.records.plot_data.vg_curves`).
     """
     path = Path(path)
     data = result if isinstance(result, VgCurves) else vg_curves(result)

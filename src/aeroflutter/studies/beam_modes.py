@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from aeroflutter.cases.wing import WingCase, parse_wing_case
-from aeroflutter.report.plot_data import mode_shapes
+from aeroflutter.records.plot_data import mode_shapes
 from aeroflutter.structure import compute_modes, modes_to_json, shape_polynomials
 from aeroflutter.structure.solve import Method
 from aeroflutter.studies.beam_mode_notes import NOTES

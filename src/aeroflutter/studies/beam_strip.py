@@ -11,7 +11,7 @@ import numpy as np
 from aeroflutter.aero.strip import StripOptions, strip_system
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import run_case, solve_system, wing_modes
-from aeroflutter.report.json_output import analysis_to_json
+from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.polyfit import polynomial_modes
 from aeroflutter.studies.data import (

@@ -9,7 +9,7 @@ import numpy as np
 
 from aeroflutter.aero.theodorsen import theodorsen_exact, theodorsen_jones, theodorsen_one_pole
 from aeroflutter.pipeline import Analysis, run_case
-from aeroflutter.report.json_output import analysis_to_json
+from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.studies.data import (
     Progress,
     Row,

@@ -12,8 +12,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from aeroflutter.pipeline import Analysis
-from aeroflutter.report.plot_data import ModeShapes, VgCurves, vg_curves
+from aeroflutter.pipeline.result import Analysis
+from aeroflutter.records.plot_data import ModeShapes, VgCurves, vg_curves
 
 __all__ = [
     "MapPlot",

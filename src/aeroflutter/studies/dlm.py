@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import run_case
-from aeroflutter.report.json_output import analysis_to_json
+from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.studies.data import (
     Progress,
     Row,
