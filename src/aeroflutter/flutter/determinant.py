@@ -106,17 +106,6 @@ def determinant_method(
     grid : KGrid
         Reduced frequencies that bracket the flutter points.
     options : DeterminantOptions
-
-    Examples
-    --------
-    >>> from aeroflutter.flutter import solve
-    >>> from aeroflutter.structure.section import TypicalSection
-    >>> from aeroflutter.aero.section_model import typical_section_system
-    >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
-    >>> system = typical_section_system(s, density=0.002378)
-    >>> r = solve(system, KGrid.linspace(0.05, 1.0, 50), method="determinant")
-    >>> round(r.critical.speed, 1)
-    161.8
     """
     k = grid.reduced_frequency
     b = system.reference_semi_chord

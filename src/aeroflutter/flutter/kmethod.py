@@ -129,17 +129,6 @@ def k_method(system: GeneralizedSystem, grid: KGrid, options: KOptions) -> Solve
     -------
     SolverOutcome
         Branches U-g and U-omega per mode and every g = 0 crossing.
-
-    Examples
-    --------
-    >>> from aeroflutter.flutter import solve
-    >>> from aeroflutter.structure.section import TypicalSection
-    >>> from aeroflutter.aero.section_model import typical_section_system
-    >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
-    >>> system = typical_section_system(s, density=0.002378)
-    >>> r = solve(system, KGrid.linspace(0.05, 1.0, 400), method="k")
-    >>> round(r.critical.speed, 1)
-    161.8
     """
     k = grid.reduced_frequency[::-1]
     b = system.reference_semi_chord

@@ -189,17 +189,6 @@ def pk_method(system: GeneralizedSystem, grid: SpeedGrid, options: PKOptions) ->
     grid : SpeedGrid
         Speeds (case unit), > 0.
     options : PKOptions
-
-    Examples
-    --------
-    >>> from aeroflutter.flutter import solve
-    >>> from aeroflutter.structure.section import TypicalSection
-    >>> from aeroflutter.aero.section_model import typical_section_system
-    >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
-    >>> system = typical_section_system(s, density=0.002378)
-    >>> r = solve(system, SpeedGrid.linspace(50.0, 400.0, 71), method="pk")
-    >>> round(r.critical.speed, 1)
-    161.8
     """
     speed = grid.speed
     n, n_u = system.size, speed.size

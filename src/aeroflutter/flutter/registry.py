@@ -118,8 +118,10 @@ def solve(
     >>> from aeroflutter.aero.section_model import typical_section_system
     >>> s = TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, 0.880341, 1.552417)
     >>> system = typical_section_system(s, density=0.002378)
-    >>> round(solve(system, KGrid.linspace(0.05, 1.0, 400), method="k").critical.speed, 1)
-    161.8
+    >>> k, u = KGrid.linspace(0.05, 1.0, 400), SpeedGrid.linspace(50.0, 400.0, 71)
+    >>> [round(solve(system, g, method=m).critical.speed, 1) for m, g in
+    ...  (("k", k), ("pk", u), ("determinant", k))]
+    [161.8, 161.8, 161.8]
     >>> solve(system, KGrid.linspace(0.05, 1.0, 40), method="k", options=PKOptions())
     Traceback (most recent call last):
     TypeError: the k method takes KOptions, got PKOptions
