@@ -27,7 +27,8 @@ import scipy.linalg
 from aeroflutter.structure import RectangularSections, WingProperties, fe_modes
 from aeroflutter.structure.analytic import cantilever_bending_roots
 from aeroflutter.structure.beam import Material
-from aeroflutter.structure.fe import GAUSS_XI, beam_element_matrices
+from aeroflutter.structure.fe_element import beam_element_matrices
+from aeroflutter.structure.quadrature import GAUSS_XI
 
 SIZES = (200, 20_000)
 DENSE_MAX = 500

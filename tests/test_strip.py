@@ -7,6 +7,8 @@ or are integrated here independently with ``scipy.integrate.quad``.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -16,8 +18,15 @@ from aeroflutter.aero.strip import StripOptions, strip_system
 from aeroflutter.aero.theodorsen import section_aero_k2, theodorsen_exact
 from aeroflutter.analysis import run_case
 from aeroflutter.cases.loader import parse_case
+from aeroflutter.errors import AeroflutterWarning
 from aeroflutter.flutter import solve
-from aeroflutter.structure import WingProperties, select_modes, uniform_cantilever_modes
+from aeroflutter.structure import (
+    WingProperties,
+    fe_modes,
+    lumped_mass_modes,
+    select_modes,
+    uniform_cantilever_modes,
+)
 from aeroflutter.structure.analytic import cantilever_bending_roots, cantilever_bending_shape
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.section import TypicalSection
@@ -171,3 +180,28 @@ def test_corrections_scale_only_the_circulatory_terms():
     assert np.abs(q05 - q1).max() > 0.1 * np.abs(q1).max()
     beta = np.sqrt(1 - 0.6**2)
     assert np.abs(q(prandtl_glauert=True) - q(lift_slope_factor=1 / beta)).max() < 1e-12
+
+
+def test_mass_coupling_added_by_strips_only_for_uncoupled_shapes():
+    """Analytic modes leave S_y out (``mass_coupled`` False): the strip wing adds it.
+
+    Its off-diagonal mass is then the thesis's strip integral (eq. 3.37), the one the
+    "strips" route builds; FE and lumped-mass modes carry the coupling in their shapes.
+    """
+    wing = uniform_wing(elastic_axis=-0.2, cg_offset=0.2)
+    with pytest.warns(AeroflutterWarning, match="CG offset"):
+        analytic = select_modes(uniform_cantilever_modes(wing, nodes=41), 1, 1)
+    assert not analytic.mass_coupled and not analytic.take([0]).mass_coupled
+    assert fe_modes(wing, elements=10).mass_coupled
+    assert lumped_mass_modes(wing, segments=5).mass_coupled
+
+    def mass(modes, route="modes"):
+        opts = StripOptions(structural_mass=route)
+        return strip_system(wing, modes, density=RHO, options=opts).mass
+
+    coupled = mass(analytic)
+    assert coupled[0, 1] != 0.0 and coupled[0, 1] == coupled[1, 0]
+    assert coupled[0, 1] == pytest.approx(mass(analytic, "strips")[0, 1], rel=1e-14)
+    np.testing.assert_array_equal(np.diag(coupled), analytic.generalized_mass)
+    as_coupled = mass(replace(analytic, mass_coupled=True))
+    np.testing.assert_array_equal(as_coupled, np.diag(analytic.generalized_mass))

@@ -1,6 +1,6 @@
 """12-DOF beam element matrices: closed forms, symmetry, rigid-body modes, mass coupling.
 
-The closed forms below are written out independently of ``fe.py`` (which integrates the
+The closed forms below are written out independently of ``fe_element.py`` (which integrates the
 shape functions numerically):
 
 * Euler-Bernoulli 12 x 12 stiffness: Przemieniecki, *Theory of Matrix Structural
@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from aeroflutter.structure.fe import LOCAL_TO_WING, beam_element_matrices
+from aeroflutter.structure.fe_element import LOCAL_TO_WING, beam_element_matrices
 
 # Element matrices are sums of a few products: agreement to round-off.
 MATRIX_RTOL = 1e-12
@@ -255,7 +255,7 @@ def test_tapered_element_flexibility_is_exact():
     """Tip flexibility of a tapered element = int (L-x)^p / EI(x) dx (+ int dx / kGA)."""
     from scipy.integrate import quad
 
-    from aeroflutter.structure.fe import GAUSS_XI
+    from aeroflutter.structure.quadrature import GAUSS_XI
 
     def ei(x):
         return 1.0e4 * (1.0 + 0.5 * x / L) ** 3

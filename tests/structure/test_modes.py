@@ -4,32 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from tests.structure.conftest import EI, I_A, L, M, contract_wing
 
 from aeroflutter.structure import (
     Modes,
-    WingProperties,
     fe_modes,
     modes_to_json,
     select_modes,
     shape_polynomials,
 )
-from aeroflutter.structure.modes import PURE_SHARE
-
-L, M, I_A, EI, GJ = 4.0, 12.0, 0.9, 2.0e5, 3.0e4
 
 
 @pytest.fixture(scope="module")
 def modes():
-    wing = WingProperties.uniform(
-        semi_span=L,
-        chord=1.0,
-        mass_per_length=M,
-        inertia_per_length=I_A,
-        bending_stiffness=EI,
-        torsional_stiffness=GJ,
-        chordwise_bending_stiffness=40 * EI,
-        axial_stiffness=5e7,
-    )
+    wing = contract_wing(chordwise_bending_stiffness=40 * EI, axial_stiffness=5e7)
     return fe_modes(wing, elements=40, bending_modes=3, torsion_modes=2)
 
 
@@ -48,7 +36,15 @@ def test_classification_of_pure_families(modes):
     assert set(modes.mode_type) <= {"bending", "torsion", "inplane", "axial"}
     assert np.all(np.max(modes.energy_share, axis=1) > 1 - 1e-9)  # x_alpha = 0: pure
     assert "inplane" in modes.mode_type
-    assert PURE_SHARE == 0.9
+
+
+def test_mode_with_a_minor_family_share_is_coupled():
+    """85 % of the strain energy in one family is a coupled mode, 95 % a pure one."""
+    share = np.array([[0.85, 0.15, 0.0, 0.0], [0.05, 0.95, 0.0, 0.0]])
+    y = np.linspace(0.0, 1.0, 3)
+    mixed = Modes("x", y, np.array([1.0, 2.0]), np.ones((2, 3, 6)), np.ones(2), share)
+    assert mixed.mode_type == ("coupled", "torsion")
+    assert mixed.family == ("bending", "torsion")
 
 
 def test_normalisation_dominant_peak_one_positive_tip(modes):

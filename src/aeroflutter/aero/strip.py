@@ -17,9 +17,9 @@ twist linearly, as the beam elements interpolate them: no polynomial fit of the 
 (the thesis's route, :func:`aeroflutter.structure.shape_polynomials`, stays available).
 
 Structure: the generalized mass and stiffness are the modes' own, ``diag(M_i)`` and
-``diag(M_i omega_i^2)`` (thesis eq. 3.40). Modes that cannot carry the bending-torsion
-mass coupling (the analytic ones, eq. 3.71) get it added by strip integration,
-``-int S_y (w_i theta_j + theta_i w_j) dy`` (eqs. 3.36-3.38).
+``diag(M_i omega_i^2)`` (thesis eq. 3.40). Modes whose shapes leave out the bending-torsion
+mass coupling (``Modes.mass_coupled`` False: the analytic ones, eq. 3.71) get it added by
+strip integration, ``-int S_y (w_i theta_j + theta_i w_j) dy`` (eqs. 3.36-3.38).
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ from aeroflutter.aero.theodorsen import section_aero_k2, theodorsen_function
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.structure.beam import SpanwiseProperties, WingProperties
 from aeroflutter.structure.modes import Modes
+from aeroflutter.structure.quadrature import gauss_stations, unit_gauss_rule
 
 __all__ = [
     "StripOptions",
@@ -122,14 +123,12 @@ def strip_stations(
     """
     nodes = modes.y
     if strips is None:
-        xi, wi = np.polynomial.legendre.leggauss(gauss_points)
-        h = np.diff(nodes)
-        y = (nodes[:-1, None] + h[:, None] * (0.5 * (xi + 1.0))[None, :]).ravel()
-        weight = (0.5 * h[:, None] * wi[None, :]).ravel()
+        y2, w2 = gauss_stations(nodes[:-1], np.diff(nodes), *unit_gauss_rule(gauss_points))
+        y, weight = y2.ravel(), w2.ravel()
     else:
-        xi, wi = np.polynomial.legendre.leggauss(strips)
-        y = 0.5 * (xi + 1.0) * modes.semi_span
-        weight = 0.5 * wi * modes.semi_span
+        xi, wi = unit_gauss_rule(strips)
+        y = xi * modes.semi_span
+        weight = wi * modes.semi_span
     deflection, twist = interpolate_beam_shapes(modes, y)
     return StripStations(y, weight, deflection, twist, wing.evaluate(y))
 
@@ -166,7 +165,7 @@ def _structural_matrices(
         mass += coupling + coupling.T
         return mass, np.diag(np.diag(mass) * modes.frequency**2)  # eq. (3.40)
     mass = np.diag(modes.generalized_mass).astype(float)
-    if modes.method == "analytic":  # eq. (3.71) modes are uncoupled: add S_y by strips
+    if not modes.mass_coupled:  # e.g. eq. (3.71) modes: add S_y by strips
         mass = mass + coupling + coupling.T
     return mass, np.diag(modes.generalized_mass * modes.frequency**2)
 

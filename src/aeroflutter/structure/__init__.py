@@ -1,9 +1,10 @@
 """Beam-wing structures: spanwise properties and natural modes (thesis chapter 4).
 
 Producers of one :class:`Modes` result: the 12-DOF Euler-Bernoulli and Timoshenko finite
-elements (:mod:`.fe`), concentrated masses by influence coefficients (:mod:`.lumped`) and
-the analytic uniform cantilever (:mod:`.analytic`). :func:`compute_modes` dispatches on a
-wing case's ``[structure] method``.
+elements (element matrices in :mod:`.fe_element`, the assembled clamped model in
+:mod:`.fe_assembly`, both integrating with :mod:`.quadrature`), concentrated masses by
+influence coefficients (:mod:`.lumped`) and the analytic uniform cantilever
+(:mod:`.analytic`). :func:`compute_modes` dispatches on a wing case's ``[structure] method``.
 """
 
 from aeroflutter.structure.analytic import uniform_cantilever_modes
@@ -17,7 +18,8 @@ from aeroflutter.structure.beam import (
     rectangle_shear_factor,
 )
 from aeroflutter.structure.cantilever import solve_cantilever
-from aeroflutter.structure.fe import assemble_beam, beam_element_matrices
+from aeroflutter.structure.fe_assembly import assemble_beam
+from aeroflutter.structure.fe_element import beam_element_matrices
 from aeroflutter.structure.lumped import influence_coefficients, lumped_mass_modes
 from aeroflutter.structure.modes import (
     Modes,

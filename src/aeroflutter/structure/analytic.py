@@ -85,7 +85,8 @@ def uniform_cantilever_modes(
     Returns
     -------
     Modes
-        Method "analytic", ascending frequency.
+        Method "analytic", ascending frequency, ``mass_coupled`` False (the static
+        unbalance is not in the shapes nor in the generalized masses).
 
     Examples
     --------
@@ -158,4 +159,5 @@ def uniform_cantilever_modes(
         np.concatenate(shapes)[idx],
         np.concatenate(mass)[idx],
         share,
+        mass_coupled=False,  # eq. (3.71) leaves out S_y: consumers add the coupling
     )

@@ -35,6 +35,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from aeroflutter.flutter.arrays import readonly_array
+
 __all__ = [
     "Material",
     "RectangularSections",
@@ -46,12 +48,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-
-
-def _readonly(values: ArrayLike) -> FloatArray:
-    out = np.array(values, dtype=float)
-    out.setflags(write=False)
-    return out
 
 
 def rectangle_shear_factor(poisson_ratio: float | FloatArray) -> float | FloatArray:
@@ -83,7 +79,7 @@ class SpanwiseDistribution:
     values: FloatArray
 
     def __post_init__(self) -> None:
-        s, v = _readonly(self.stations), _readonly(self.values)
+        s, v = readonly_array(self.stations), readonly_array(self.values)
         if s.ndim != 1 or s.shape != v.shape or s.size < 1:
             raise ValueError("stations and values must be 1-D arrays of the same length")
         if s.size > 1 and not (np.all(np.diff(s) > 0) and s[0] == 0.0 and s[-1] == 1.0):
@@ -241,7 +237,7 @@ class SpanwiseProperties:
 
     def __post_init__(self) -> None:
         for name in self.__dataclass_fields__:
-            object.__setattr__(self, name, _readonly(getattr(self, name)))
+            object.__setattr__(self, name, readonly_array(getattr(self, name)))
 
 
 @dataclass(frozen=True, slots=True, eq=False)

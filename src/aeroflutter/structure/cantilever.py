@@ -31,7 +31,7 @@ import scipy.linalg
 from numpy.typing import NDArray
 from scipy.sparse.linalg import LinearOperator, eigsh
 
-from aeroflutter.structure.fe import BeamModel
+from aeroflutter.structure.fe_assembly import BeamModel
 from aeroflutter.structure.modes import DOF_FAMILY, MODE_FAMILIES
 
 __all__ = ["DENSE_LIMIT", "deformation_energy_shares", "flexibility_operator", "solve_cantilever"]

@@ -34,8 +34,8 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from aeroflutter.structure.beam import WingProperties
-from aeroflutter.structure.fe import GAUSS_WEIGHT, GAUSS_XI
 from aeroflutter.structure.modes import Modes, make_modes
+from aeroflutter.structure.quadrature import gauss_stations
 
 __all__ = ["influence_coefficients", "lumped_mass_modes"]
 
@@ -50,9 +50,9 @@ def _compliance_moments(wing: WingProperties, points: FloatArray) -> FloatArray:
     sub = np.linspace(0.0, 1.0, _SUBDIVISIONS + 1)
     a = edges[:-1, None] + np.diff(edges)[:, None] * sub[None, :-1]  # (n_p, sub)
     h = np.diff(edges)[:, None] / _SUBDIVISIONS * np.ones_like(a)
-    lam = a[..., None] + h[..., None] * GAUSS_XI  # (n_p, sub, n_g)
+    lam, w = gauss_stations(a, h)  # (n_p, sub, n_g)
     p = wing.evaluate(lam.ravel())
-    w = (h[..., None] * GAUSS_WEIGHT).ravel()
+    w = w.ravel()
     inv_ei = 1.0 / p.bending_stiffness
     integrands = np.stack(
         [
@@ -125,9 +125,9 @@ def lumped_mass_modes(wing: WingProperties, *, segments: int = 10) -> Modes:
     nodes = np.linspace(0.0, wing.semi_span, n + 1)
     length = np.diff(nodes)
     stations = 0.5 * (nodes[:-1] + nodes[1:])
-    yg = nodes[:-1, None] + length[:, None] * GAUSS_XI
+    yg, wl = gauss_stations(nodes[:-1], length)
     p = wing.evaluate(yg.ravel())
-    wl = (length[:, None] * GAUSS_WEIGHT).ravel()
+    wl = wl.ravel()
 
     def lump(values: FloatArray) -> FloatArray:
         return (values * wl).reshape(n, -1).sum(axis=1)
@@ -153,4 +153,4 @@ def lumped_mass_modes(wing: WingProperties, *, segments: int = 10) -> Modes:
     shapes[:, :, 2] = (n_zz @ loads[:n]).T  # thesis eq. (4.33), u_z
     shapes[:, :, 3] = (n_az @ loads[:n]).T  # bending slope rot_x
     shapes[:, :, 4] = (n_tt @ loads[n:]).T  # twist rot_y
-    return make_modes("lumped-mass", nodes, omega_sq, shapes, None, share)
+    return make_modes("lumped-mass", nodes, omega_sq, shapes, None, share, mass_coupled=True)

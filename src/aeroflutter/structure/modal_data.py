@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from aeroflutter.errors import MAGNITUDE_LIMIT, CaseError
 from aeroflutter.files import read_text_file
+from aeroflutter.flutter.arrays import readonly_array
 
 __all__ = [
     "DATA_FILE_LIMIT",
@@ -58,9 +59,7 @@ class ModalData:
 
     def __post_init__(self) -> None:
         for name in ("frequency", "generalized_mass", "points", "deflection"):
-            a = np.array(getattr(self, name), dtype=float)
-            a.setflags(write=False)
-            object.__setattr__(self, name, a)
+            object.__setattr__(self, name, readonly_array(getattr(self, name)))
         n, p = self.deflection.shape
         if self.frequency.shape != (n,) or self.generalized_mass.shape != (n,):
             raise ValueError("ModalData: one frequency and generalized mass per mode")

@@ -15,32 +15,46 @@ bending u_x with rot_z = -du_x/dy, axial u_y.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from enum import IntEnum
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from aeroflutter.errors import NumericalRangeError
+from aeroflutter.flutter.arrays import readonly_array
 
 __all__ = [
     "DOF_LABELS",
     "MODE_FAMILIES",
     "PURE_SHARE",
+    "ModeFamily",
     "Modes",
     "make_modes",
     "modes_to_json",
     "select_modes",
     "shape_polynomials",
-    "strain_energy_shares",
 ]
 
 FloatArray = NDArray[np.float64]
 
 DOF_LABELS = ("u_x", "u_y", "u_z", "rot_x", "rot_y", "rot_z")
-MODE_FAMILIES = ("bending", "torsion", "inplane", "axial")
+
+
+class ModeFamily(IntEnum):
+    """DOF family of a mode: the column of :attr:`Modes.energy_share` it owns."""
+
+    BENDING = 0  # out-of-plane: u_z, rot_x
+    TORSION = 1  # rot_y
+    INPLANE = 2  # u_x, rot_z
+    AXIAL = 3  # u_y
+
+
+MODE_FAMILIES = tuple(f.name.lower() for f in ModeFamily)  # bending, torsion, inplane, axial
 # Family of each node DOF, in DOF_LABELS order.
-DOF_FAMILY = np.array([2, 3, 0, 0, 1, 2])
+_F = ModeFamily
+DOF_FAMILY = np.array([_F.INPLANE, _F.AXIAL, _F.BENDING, _F.BENDING, _F.TORSION, _F.INPLANE], int)
 # The displacement that represents each family's shape (u_z, rot_y, u_x, u_y).
 _FAMILY_COMPONENT = np.array([2, 4, 0, 1])
 # A mode is named after a family holding at least this share of its strain energy, else it
@@ -48,10 +62,10 @@ _FAMILY_COMPONENT = np.array([2, 4, 0, 1])
 PURE_SHARE = 0.9
 
 
-def _readonly(values: ArrayLike, dtype: type = float) -> NDArray[Any]:
-    out: NDArray[Any] = np.array(values, dtype=dtype)
-    out.setflags(write=False)
-    return out
+def _dominant_displacement(shapes: FloatArray, energy_share: FloatArray) -> FloatArray:
+    """Each mode's dominant displacement (its family's :data:`_FAMILY_COMPONENT`), (k, nodes)."""
+    family = np.argmax(energy_share, axis=1)
+    return shapes[np.arange(shapes.shape[0]), :, _FAMILY_COMPONENT[family]]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -74,6 +88,13 @@ class Modes:
         phi^T M phi of the scaled shapes (mass, or mass length^2 for torsion).
     energy_share : ndarray, shape (n_modes, 4)
         Strain-energy share of each of :data:`MODE_FAMILIES`; rows sum to 1.
+    mass_coupled : bool
+        True when the shapes are modes of the full mass, the bending-torsion coupling of
+        the static unbalance S_y included (the FE and lumped-mass producers):
+        ``diag(generalized_mass)`` is then the whole modal mass matrix. False when they
+        ignore it (the uncoupled analytic modes of thesis eq. (3.71), their polynomial
+        fits): a consumer adds ``-int S_y (w_i theta_j + theta_i w_j) dy`` itself (thesis
+        eqs. (3.36)-(3.38)), as the strip wing does.
     """
 
     method: str
@@ -82,10 +103,11 @@ class Modes:
     shapes: FloatArray
     generalized_mass: FloatArray
     energy_share: FloatArray
+    mass_coupled: bool = field(default=True, kw_only=True)
 
     def __post_init__(self) -> None:
         for name in ("y", "frequency", "shapes", "generalized_mass", "energy_share"):
-            object.__setattr__(self, name, _readonly(getattr(self, name)))
+            object.__setattr__(self, name, readonly_array(getattr(self, name)))
         n, nodes = self.frequency.size, self.y.size
         if (
             self.shapes.shape != (n, nodes, 6)
@@ -109,9 +131,14 @@ class Modes:
         return float(self.y[-1])
 
     @property
+    def family_index(self) -> NDArray[np.intp]:
+        """Dominant :class:`ModeFamily` of each mode (largest strain-energy share), (n_modes,)."""
+        return np.argmax(self.energy_share, axis=1)
+
+    @property
     def family(self) -> tuple[str, ...]:
-        """Dominant DOF family of each mode (largest strain-energy share)."""
-        return tuple(MODE_FAMILIES[i] for i in np.argmax(self.energy_share, axis=1))
+        """Name of the dominant DOF family of each mode (:data:`MODE_FAMILIES`)."""
+        return tuple(MODE_FAMILIES[i] for i in self.family_index)
 
     @property
     def mode_type(self) -> tuple[str, ...]:
@@ -139,29 +166,8 @@ class Modes:
             self.shapes[i],
             self.generalized_mass[i],
             self.energy_share[i],
+            mass_coupled=self.mass_coupled,
         )
-
-
-def strain_energy_shares(vectors: FloatArray, stiffness: Any, dof_family: ArrayLike) -> FloatArray:
-    """Share of each family in phi^T K phi, for K block-diagonal by family.
-
-    Parameters
-    ----------
-    vectors : ndarray, shape (n, k)
-        Mode vectors over the model DOFs.
-    stiffness : ndarray or sparse matrix, shape (n, n)
-    dof_family : array_like of int, shape (n,)
-        Index into :data:`MODE_FAMILIES` of each DOF.
-
-    Returns
-    -------
-    ndarray, shape (k, 4)
-    """
-    energy = vectors * (stiffness @ vectors)  # (n, k), per-DOF energy
-    fam = np.asarray(dof_family, dtype=int)
-    per = np.stack([energy[fam == f].sum(axis=0) for f in range(len(MODE_FAMILIES))], axis=1)
-    per = np.clip(per, 0.0, None)
-    return per / per.sum(axis=1, keepdims=True)
 
 
 def make_modes(
@@ -171,6 +177,8 @@ def make_modes(
     shapes: FloatArray,
     mass_normalised_scale: FloatArray | None,
     energy_share: FloatArray,
+    *,
+    mass_coupled: bool = True,
 ) -> Modes:
     """Scale raw shapes (dominant displacement peak 1, positive at the tip) into :class:`Modes`.
 
@@ -179,16 +187,23 @@ def make_modes(
     shapes : ndarray, shape (n_modes, n_nodes, 6)
         Raw shapes; when ``mass_normalised_scale`` is None they must be mass-normalised
         (phi^T M phi = 1); otherwise that array (n_modes,) holds phi^T M phi of the raw shapes.
+    mass_coupled : bool
+        :attr:`Modes.mass_coupled`: False for shapes that leave out the static unbalance.
     """
-    family = np.argmax(energy_share, axis=1)
-    comp = shapes[np.arange(shapes.shape[0]), :, _FAMILY_COMPONENT[family]]  # (k, nodes)
+    comp = _dominant_displacement(shapes, energy_share)  # (k, nodes)
     peak = comp[np.arange(comp.shape[0]), np.argmax(np.abs(comp), axis=1)]
     tip = comp[:, -1]
     sign = np.where(np.abs(tip) > 1e-3 * np.abs(peak), np.sign(tip), np.sign(peak))
     scale = sign / np.abs(peak)
     gm = np.ones(shapes.shape[0]) if mass_normalised_scale is None else mass_normalised_scale
     return Modes(
-        method, y, np.sqrt(omega_sq), shapes * scale[:, None, None], gm * scale**2, energy_share
+        method,
+        y,
+        np.sqrt(omega_sq),
+        shapes * scale[:, None, None],
+        gm * scale**2,
+        energy_share,
+        mass_coupled=mass_coupled,
     )
 
 
@@ -204,10 +219,10 @@ def select_modes(modes: Modes, bending_modes: int, torsion_modes: int) -> Modes:
     ValueError
         When ``modes`` holds fewer modes of a family than asked.
     """
-    fam = np.array(modes.family)
+    fam = modes.family_index
     order = np.argsort(modes.frequency, kind="stable")
-    bend = [i for i in order if fam[i] == "bending"][:bending_modes]
-    tors = [i for i in order if fam[i] == "torsion"][:torsion_modes]
+    bend = [i for i in order if fam[i] == ModeFamily.BENDING][:bending_modes]
+    tors = [i for i in order if fam[i] == ModeFamily.TORSION][:torsion_modes]
     if len(bend) < bending_modes or len(tors) < torsion_modes:
         raise ValueError(
             f"found {len(bend)} bending and {len(tors)} torsion modes, "
@@ -229,8 +244,7 @@ def shape_polynomials(modes: Modes, degree: int = 4) -> FloatArray:
         Coefficients, highest power first (``numpy.polyval`` order and the thesis's).
     """
     y_star = modes.y / modes.semi_span
-    family = np.argmax(modes.energy_share, axis=1)
-    comp = modes.shapes[np.arange(modes.frequency.size), :, _FAMILY_COMPONENT[family]]
+    comp = _dominant_displacement(modes.shapes, modes.energy_share)
     comp = comp / comp[:, -1:]
     return np.polyfit(y_star, comp.T, degree).T
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aeroflutter.structure.modes import Modes, shape_polynomials
+from aeroflutter.structure.modes import ModeFamily, Modes, shape_polynomials
 
 __all__ = ["polynomial_modes"]
 
@@ -37,7 +37,7 @@ def polynomial_modes(modes: Modes, *, degree: int = 4) -> Modes:
     values = np.stack([np.polyval(c, y_star) for c in coeffs])  # a few modes
     slopes = np.stack([np.polyval(np.polyder(c), y_star) for c in coeffs]) / modes.semi_span
     shapes = np.zeros_like(modes.shapes)
-    bending = np.array([f == "bending" for f in modes.family])
+    bending = modes.family_index == ModeFamily.BENDING
     shapes[bending, :, 2] = values[bending]
     shapes[bending, :, 3] = slopes[bending]
     shapes[~bending, :, 4] = values[~bending]
@@ -48,4 +48,5 @@ def polynomial_modes(modes: Modes, *, degree: int = 4) -> Modes:
         shapes,
         np.ones(modes.frequency.size),
         modes.energy_share,
+        mass_coupled=False,  # one family per fitted shape: the thesis's uncoupled modes
     )

@@ -20,7 +20,7 @@ from aeroflutter.errors import CaseError
 from aeroflutter.structure.analytic import uniform_cantilever_modes
 from aeroflutter.structure.beam import WingProperties
 from aeroflutter.structure.cantilever import deformation_energy_shares, solve_cantilever
-from aeroflutter.structure.fe import assemble_beam
+from aeroflutter.structure.fe_assembly import assemble_beam
 from aeroflutter.structure.lumped import lumped_mass_modes
 from aeroflutter.structure.modes import Modes, make_modes, select_modes
 

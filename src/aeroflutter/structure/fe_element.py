@@ -1,4 +1,4 @@
-"""3-D Euler-Bernoulli and Timoshenko 12-DOF beam elements: matrices and assembly.
+"""3-D Euler-Bernoulli and Timoshenko 12-DOF beam elements: stiffness and mass matrices.
 
 The element is the thesis's chapter-4 element (thesis eqs. (4.73)-(4.74), (4.114),
 (4.116), tables 4.1-4.2). Its printed matrices carry transcription errors (signs and
@@ -24,8 +24,9 @@ inertia of ch. 11; Cook et al. 2002, ch. 11), which the tests check entry by ent
 symmetry and the six rigid-body modes.
 
 Tapered beams: element properties are *integrated*, not taken at mid-element: every
-per-length property is evaluated at the 5 Gauss points of each element and enters the
-flexibility and mass integrals there. The shear parameter Phi = 12 EI / (k G A L^2) of the
+per-length property is evaluated at the 5 Gauss points of each element
+(:mod:`aeroflutter.structure.quadrature`) and enters the flexibility and mass integrals
+there. The shear parameter Phi = 12 EI / (k G A L^2) of the
 mass shape functions uses the element's harmonic means of EI and kGA. (Stiffness from
 constant-Phi IIE shape functions with a varying EI was tried and rejected: it couples taper
 into spurious shear strain, an error as large as the whole shear effect at coarse meshes.)
@@ -33,7 +34,8 @@ into spurious shear strain, an error as large as the whole shear effect at coars
 Axes (docs/thesis-inputs.md): beam axis y. Element matrices are formed in the local frame of thesis
 eqs. (4.37)-(4.43) (x1 along the beam, Przemieniecki's DOF order u1 u2 u3 theta1 theta2
 theta3 per node) with x1 = y, x2 = -x, x3 = z, and rotated to the wing axes
-(u_x, u_y, u_z, rot_x, rot_y, rot_z per node) by T^T K T (thesis eq. (4.43)).
+(u_x, u_y, u_z, rot_x, rot_y, rot_z per node) by T^T K T (thesis eq. (4.43)). The
+assembled cantilever model is :mod:`aeroflutter.structure.fe_assembly`.
 
 References
 ----------
@@ -47,30 +49,21 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
-from aeroflutter.structure.beam import SpanwiseProperties, WingProperties
+from aeroflutter.structure.quadrature import (
+    GAUSS_XI,
+    at_gauss_points,
+    flexibility_integral,
+    integrate_products,
+)
 
-__all__ = [
-    "GAUSS_WEIGHT",
-    "GAUSS_XI",
-    "LOCAL_TO_WING",
-    "BeamModel",
-    "assemble_beam",
-    "beam_element_matrices",
-]
+__all__ = ["LOCAL_TO_WING", "beam_element_matrices"]
 
 FloatArray = NDArray[np.float64]
-Theory = Literal["euler-bernoulli", "timoshenko"]
-
-_XG, _WG = np.polynomial.legendre.leggauss(5)
-GAUSS_XI: FloatArray = 0.5 * (_XG + 1.0)  # Gauss points on [0, 1]
-GAUSS_WEIGHT: FloatArray = 0.5 * _WG  # weights, sum 1
 
 # Local -> wing rotation (thesis eq. (4.40), C_ij = cos(e~_i, e_j)): x1 = y, x2 = -x, x3 = z.
 _LAMBDA = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
@@ -117,29 +110,6 @@ def _shape_functions(length: FloatArray, phi: FloatArray) -> tuple[FloatArray, F
     return n_w, n_psi
 
 
-def _gauss(values: ArrayLike, n_el: int) -> FloatArray:
-    """Property as (n_el, n_g): per element (n_el,) broadcast, or already at Gauss points."""
-    v = np.asarray(values, dtype=float)
-    if v.ndim == 0:
-        v = np.full(n_el, float(v))
-    if v.ndim == 1:
-        v = np.repeat(v[:, None], GAUSS_XI.size, axis=1)
-    if v.shape != (n_el, GAUSS_XI.size):
-        raise ValueError(f"property shape {v.shape}: expected ({n_el},) or ({n_el}, 5)")
-    return v
-
-
-def _integrate(weight: FloatArray, a: FloatArray, b: FloatArray, length: FloatArray) -> FloatArray:
-    """int_0^L weight a^T b dx over the Gauss points: (n_el, n_g) x (n_el, n_g, i) x j."""
-    return np.einsum("eg,egi,egj->eij", weight * GAUSS_WEIGHT * length[:, None], a, b)
-
-
-def _flexibility_integral(inverse: FloatArray, power: int, length: FloatArray) -> FloatArray:
-    """int_0^L (L - x)^power / P(x) dx by Gauss quadrature; ``inverse`` = 1 / P at the points."""
-    arm = (1.0 - GAUSS_XI)[None, :] * length[:, None]
-    return (inverse * arm**power * GAUSS_WEIGHT).sum(axis=1) * length
-
-
 def _inverse(values: FloatArray) -> FloatArray:
     """1 / values, with inf where values <= 0 (a rigid family's placeholder zeros)."""
     out = np.full(values.shape, np.inf)
@@ -164,10 +134,10 @@ def _bending_plane(
     inv_ei = _inverse(ei)
     rigid = ~np.all(np.isfinite(inv_ei), axis=1)  # placeholder plane (EI = 0)
     inv_ei = np.where(rigid[:, None], 1.0, inv_ei)
-    f22 = _flexibility_integral(inv_ei, 0, length)  # rotation per tip moment
-    f12 = _flexibility_integral(inv_ei, 1, length)  # deflection per tip moment
-    shear = _flexibility_integral(_inverse(kga), 0, length)  # int dx / kGA (0 if rigid)
-    f11 = _flexibility_integral(inv_ei, 2, length) + shear  # thesis eq. (4.15), y = eta = L
+    f22 = flexibility_integral(inv_ei, 0, length)  # rotation per tip moment
+    f12 = flexibility_integral(inv_ei, 1, length)  # deflection per tip moment
+    shear = flexibility_integral(_inverse(kga), 0, length)  # int dx / kGA (0 if rigid)
+    f11 = flexibility_integral(inv_ei, 2, length) + shear  # thesis eq. (4.15), y = eta = L
     det = f11 * f22 - f12**2
     k_tip = np.stack([np.stack([f22, -f12], -1), np.stack([-f12, f11], -1)], -2)
     k_tip /= det[:, None, None]
@@ -179,8 +149,8 @@ def _bending_plane(
     ei_h = length / f22  # harmonic means
     phi = np.where(rigid, 0.0, 12.0 * ei_h * shear / length**3)  # thesis eq. (4.73)
     n_w, n_psi = _shape_functions(length, phi)
-    m = _integrate(mass, n_w, n_w, length)  # thesis eq. (4.76), translation
-    m += _integrate(rotary, n_psi, n_psi, length)  # thesis eq. (4.76), rotary
+    m = integrate_products(mass, n_w, n_w, length)  # thesis eq. (4.76), translation
+    m += integrate_products(rotary, n_psi, n_psi, length)  # thesis eq. (4.76), rotary
     return k, m, n_w
 
 
@@ -197,10 +167,10 @@ def _bar(
     inv = _inverse(stiffness)
     ok = np.all(np.isfinite(inv), axis=1)
     k_bar = np.where(
-        ok, 1.0 / _flexibility_integral(np.where(ok[:, None], inv, 1.0), 0, length), 0.0
+        ok, 1.0 / flexibility_integral(np.where(ok[:, None], inv, 1.0), 0, length), 0.0
     )
     k = k_bar[:, None, None] * np.array([[1.0, -1.0], [-1.0, 1.0]])  # thesis eqs. (4.105), (4.110)
-    m = _integrate(inertia, n, n, length)  # thesis eqs. (4.109), (4.113)
+    m = integrate_products(inertia, n, n, length)  # thesis eqs. (4.109), (4.113)
     return k, m, n
 
 
@@ -231,7 +201,8 @@ def beam_element_matrices(
         Element lengths (length unit).
     bending_stiffness, chordwise_bending_stiffness : array_like, shape (n_el,) or (n_el, 5)
         Flapwise EI (about x, plane y-z) and chordwise EI (plane x-y), force length^2;
-        per element, or at the 5 Gauss points of each element (:data:`GAUSS_XI`).
+        per element, or at the 5 Gauss points of each element
+        (:data:`~aeroflutter.structure.quadrature.GAUSS_XI`).
     torsional_stiffness, axial_stiffness : array_like
         GJ (force length^2), EA (force); same shapes.
     mass_per_length, inertia_per_length : array_like
@@ -261,7 +232,7 @@ def beam_element_matrices(
     length = np.atleast_1d(np.asarray(length, dtype=float))
     n_el = length.size
     g = {
-        name: _gauss(value, n_el)
+        name: at_gauss_points(value, n_el)
         for name, value in {
             "ei3": chordwise_bending_stiffness,
             "ei2": bending_stiffness,
@@ -292,126 +263,10 @@ def beam_element_matrices(
         k[:, idx[:, None], idx[None, :]] = ke
         m[:, idx[:, None], idx[None, :]] = me
     # CG offset: local x2 = -x, so u3_cg = u3 + x2_cg theta1 = u3 - (x_alpha b) theta1
-    coupling = -_integrate(g["s"], n_w13 * _SIGN_13, n_t, length)  # -int S N_w^T N_theta
+    coupling = -integrate_products(g["s"], n_w13 * _SIGN_13, n_t, length)  # -int S N_w^T N_theta
     m[:, _PLANE_13[:, None], _TORSION[None, :]] = coupling
     m[:, _TORSION[:, None], _PLANE_13[None, :]] = np.swapaxes(coupling, 1, 2)
     if frame == "local":
         return k, m
     t = LOCAL_TO_WING
     return t.T @ k @ t, t.T @ m @ t  # thesis eq. (4.43)
-
-
-@dataclass(frozen=True, slots=True, eq=False)
-class BeamModel:
-    """Assembled cantilever FE model, root clamped, rigid DOF families removed.
-
-    Attributes
-    ----------
-    y : ndarray, shape (n_nodes,)
-        Node stations (length unit), root first.
-    stiffness, mass : scipy.sparse.csr_matrix, shape (n_free, n_free)
-        Over the free DOFs.
-    free_dofs : ndarray of int, shape (n_free,)
-        Indices into the 6 n_nodes node DOFs (node-major, wing DOF order): every node but
-        the root, each with the DOFs of :attr:`node_dofs`.
-    node_dofs : ndarray of int, shape (n_kept,)
-        Node DOFs (0..5, wing order) that are modelled (rigid families left out).
-    tip_stiffness : ndarray, shape (n_el, 6, 6)
-        Element stiffness block of the outboard node (the element clamped at its inboard
-        node), wing DOF order: the element's strain energy is 1/2 d^T K_tip d with d its
-        deformation (see :mod:`aeroflutter.structure.cantilever`).
-    theory : str
-        "euler-bernoulli" or "timoshenko".
-    """
-
-    y: FloatArray
-    stiffness: sp.csr_matrix
-    mass: sp.csr_matrix
-    free_dofs: NDArray[np.int64]
-    node_dofs: NDArray[np.int64]
-    tip_stiffness: FloatArray
-    theory: str
-
-
-_WING_FAMILY_DOFS = {"inplane": (0, 5), "axial": (1,)}
-
-
-def _element_properties(wing: WingProperties, y: FloatArray) -> SpanwiseProperties:
-    """Properties at the 5 Gauss points of every element, flattened (n_el * 5,)."""
-    length = np.diff(y)
-    yg = y[:-1, None] + GAUSS_XI[None, :] * length[:, None]
-    return wing.evaluate(yg.ravel())
-
-
-def assemble_beam(
-    wing: WingProperties, *, elements: int, theory: Theory = "euler-bernoulli"
-) -> BeamModel:
-    """Assemble the clamped FE model of a wing on ``elements`` equal elements.
-
-    Assembly is COO over all elements at once (no loop over elements), then CSR; the 6
-    root DOFs are clamped, and the in-plane or axial DOFs are dropped where that family
-    is rigid (``inf`` stiffness, e.g. left out of a tabulated wing).
-
-    Parameters
-    ----------
-    wing : WingProperties
-    elements : int
-        Number of equal elements, >= 1.
-    theory : {"euler-bernoulli", "timoshenko"}
-        Timoshenko uses the wing's shear stiffnesses (rigid in shear where ``inf``).
-
-    Returns
-    -------
-    BeamModel
-    """
-    if elements < 1:
-        raise ValueError(f"elements must be >= 1, got {elements}")
-    y = np.linspace(0.0, wing.semi_span, elements + 1)
-    p = _element_properties(wing, y)
-    shape = (elements, GAUSS_XI.size)
-    rigid = {
-        "inplane": bool(np.all(np.isinf(p.chordwise_bending_stiffness))),
-        "axial": bool(np.all(np.isinf(p.axial_stiffness))),
-    }
-
-    def at(values: FloatArray, family: str | None = None) -> FloatArray:
-        v = values.reshape(shape)
-        return np.zeros(shape) if family is not None and rigid[family] else v
-
-    timo = theory == "timoshenko"
-    k_el, m_el = beam_element_matrices(
-        np.diff(y),
-        bending_stiffness=at(p.bending_stiffness),
-        chordwise_bending_stiffness=at(p.chordwise_bending_stiffness, "inplane"),
-        torsional_stiffness=at(p.torsional_stiffness),
-        axial_stiffness=at(p.axial_stiffness, "axial"),
-        mass_per_length=at(p.mass_per_length),
-        inertia_per_length=at(p.inertia_per_length),
-        flapwise_rotary_inertia=at(p.flapwise_rotary_inertia),
-        chordwise_rotary_inertia=at(p.chordwise_rotary_inertia),
-        static_unbalance=at(p.static_unbalance),
-        shear_stiffness=at(p.shear_stiffness) if timo else np.inf,
-        chordwise_shear_stiffness=at(p.chordwise_shear_stiffness) if timo else np.inf,
-    )
-    n_dof = 6 * (elements + 1)
-    dofs = 6 * np.arange(elements)[:, None] + np.arange(12)[None, :]  # (n_el, 12)
-    rows = np.broadcast_to(dofs[:, :, None], k_el.shape).ravel()
-    cols = np.broadcast_to(dofs[:, None, :], k_el.shape).ravel()
-    k = sp.coo_matrix((k_el.ravel(), (rows, cols)), shape=(n_dof, n_dof)).tocsr()
-    m = sp.coo_matrix((m_el.ravel(), (rows, cols)), shape=(n_dof, n_dof)).tocsr()
-    keep = np.ones(n_dof, dtype=bool)
-    keep[:6] = False  # clamped root, 6 DOFs
-    for family, local in _WING_FAMILY_DOFS.items():
-        if rigid[family]:
-            for d in local:
-                keep[d::6] = False
-    free = np.flatnonzero(keep)
-    return BeamModel(
-        y=y,
-        stiffness=k[free][:, free].tocsr(),
-        mass=m[free][:, free].tocsr(),
-        free_dofs=free,
-        node_dofs=np.flatnonzero(keep[6:12]),
-        tip_stiffness=k_el[:, 6:, 6:],
-        theory=theory,
-    )
