@@ -75,6 +75,14 @@ def test_dense_and_sparse_solvers_agree():
     np.testing.assert_allclose(dense.frequency[:n], sparse.frequency[:n], rtol=SOLVER_RTOL)
 
 
+def test_sparse_solver_is_reproducible_to_the_bit():
+    """The Lanczos start vector is fixed: the same model gives the same modes every time."""
+    wing = uniform_wing()
+    first, again = (fe_modes(wing, elements=80, solver="sparse") for _ in range(2))
+    np.testing.assert_array_equal(first.frequency, again.frequency)
+    np.testing.assert_array_equal(first.shapes, again.shapes)
+
+
 def thesis_uniform_wing(thickness=0.01, chord=0.9, span=3.0):
     mat = Material.isotropic(70e9, 2700.0, poisson_ratio=0.35)
     return WingProperties(span, RectangularSections(mat, chord, thickness, chord, thickness))

@@ -41,6 +41,7 @@ FloatArray = NDArray[np.float64]
 # Free DOFs up to which dense LAPACK eigh is used: sparse shift-invert Lanczos is already
 # faster at 300 DOFs (about 7 ms against 11 ms for 8 modes on 2 cores).
 DENSE_LIMIT = 150
+_START_SEED = 0  # of the Lanczos start vector: the same modes, to the bit, on every run
 
 
 def _to_nodes(model: BeamModel, vectors: FloatArray) -> FloatArray:
@@ -153,8 +154,17 @@ def solve_cantilever(
         )
         mu, v = mu[::-1], v[:, ::-1]
         return 1.0 / mu, v / np.sqrt(mu)  # v^T M v = 1
+    # A fixed start vector: ARPACK's default is drawn from OS entropy, which makes the
+    # modes (and everything downstream) differ between runs in the last bits.
+    start = np.random.default_rng(_START_SEED).standard_normal(n)
     w, v = eigsh(
-        model.stiffness, k=k, M=model.mass, sigma=0.0, which="LM", OPinv=flexibility_operator(model)
+        model.stiffness,
+        k=k,
+        M=model.mass,
+        sigma=0.0,
+        which="LM",
+        v0=start,
+        OPinv=flexibility_operator(model),
     )
     order = np.argsort(w)
     return np.asarray(w[order], dtype=float), np.asarray(v[:, order], dtype=float)
