@@ -17,6 +17,7 @@ from aeroflutter.aero.theodorsen import (
     theodorsen_jones,
     theodorsen_one_pole,
 )
+from aeroflutter.studies.references import builtin_toml
 
 TABLE_TOL = 6e-5  # the table's 4th digit (half a unit of 1e-4, plus rounding of the source)
 # Jones' published coefficients (NACA 667) miss the exact C(k) by up to 2.34 % (complex
@@ -28,11 +29,8 @@ JONES_PEAK_K = 0.56
 JONES_MAGNITUDE_TOL = 0.021
 ALGEBRA_TOL = 1e-12  # identities that hold to round-off
 
-BAH_TABLE = [  # k, F, G
-    (0.1, 0.8319, -0.1723),
-    (0.5, 0.5979, -0.1507),
-    (1.0, 0.5394, -0.1003),
-]
+_TABLE = builtin_toml("references_chapter2.toml")["theodorsen_table"]
+BAH_TABLE = list(zip(_TABLE["k"], _TABLE["F"], _TABLE["G"], strict=True))  # k, F, G
 
 
 @pytest.mark.parametrize(("k", "F", "G"), BAH_TABLE)

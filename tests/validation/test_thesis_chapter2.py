@@ -1,8 +1,9 @@
 """Thesis chapter 2 (section 2.8): the Fung 2-DOF case and the 3-DOF airfoil-flap case.
 
 Units: ft, slug, s for Fung (Y. C. Fung, *An Introduction to the Theory of
-Aeroelasticity*, 1955: 162 ft/s); the 3-DOF case is dimensionless (U / (b w_h) = 6.05,
-thesis ref. [16]). The thesis's own values: 161.5373 ft/s (classical), 161.5 (k), 6.055.
+Aeroelasticity*, 1955); the 3-DOF case is dimensionless (U / (b w_h), thesis ref. [16]).
+The published and the thesis's own values are read from the built-in data file
+``references_chapter2.toml``, where their sources are given.
 """
 
 from __future__ import annotations
@@ -14,6 +15,10 @@ from aeroflutter.aero.section_model import typical_section_system
 from aeroflutter.flutter import SOLVERS, solve
 from aeroflutter.flutter.divergence import divergence_speed
 from aeroflutter.structure.section import TypicalSection
+from aeroflutter.studies.references import builtin_toml
+
+REFERENCES = builtin_toml("references_chapter2.toml")
+FUNG, FLAP = REFERENCES["fung_2dof"], REFERENCES["flap_3dof"]
 
 REFERENCE_TOL = 0.01  # issue 2: each method within 1 % of the published value
 AGREEMENT_TOL = 0.005  # issue 2: the three methods within 0.5 % of each other
@@ -32,8 +37,9 @@ def _grid(method, speeds):
 def test_fung_flutter_speed(fung_system, method):
     r = solve(fung_system, _grid(method, np.linspace(50.0, 400.0, 200)), method=method)
     assert r.critical is not None
-    assert abs(r.critical.speed - 162.0) <= REFERENCE_TOL * 162.0
-    assert abs(r.critical.speed - 161.5373) <= THESIS_TOL * 161.5373
+    published, thesis = FUNG["reference"], FUNG["thesis_determinant"]
+    assert abs(r.critical.speed - published) <= REFERENCE_TOL * published
+    assert abs(r.critical.speed - thesis) <= THESIS_TOL * thesis
 
 
 def test_fung_methods_agree(fung_system):
@@ -48,8 +54,9 @@ def test_fung_methods_agree(fung_system):
 def test_three_dof_speed_index(flap_system, method):
     r = solve(flap_system, _grid(method, np.linspace(1.0, 12.0, 200)), method=method)
     index = r.critical.speed / (1.0 * 1.0)  # U / (b w_h) with b = w_h = 1
-    assert abs(index - 6.05) <= REFERENCE_TOL * 6.05
-    assert abs(index - 6.055) <= THESIS_TOL * 6.055
+    published, thesis = FLAP["reference"], FLAP["thesis_k"]
+    assert abs(index - published) <= REFERENCE_TOL * published
+    assert abs(index - thesis) <= THESIS_TOL * thesis
 
 
 @pytest.mark.parametrize("a", [-0.45, -0.2, 0.0, 0.3])
