@@ -18,15 +18,18 @@ from scipy.special import k1 as bessel_k1
 
 from aeroflutter.aero.dlm import (
     AICOptions,
+    DLMInputError,
     PanelGrid,
+    Planform,
+    ReducedFrequencyTable,
     dlm_aic,
     join_grids,
     steady_lift_slope,
     trapezoidal_grid,
     vlm_aic,
 )
-from aeroflutter.aero.dlm_coefficients import DESMARAIS, KERNEL_FITS
-from aeroflutter.aero.dlm_kernel import (
+from aeroflutter.aero.dlm._coefficients import DESMARAIS, KERNEL_FITS
+from aeroflutter.aero.dlm._kernel import (
     doublet_line_integral,
     incremental_kernel,
     kernel_integral_i1,
@@ -63,6 +66,12 @@ AR2_BAND = (2.46, 2.49)
 HELMBOLD_AR2 = 0.06  # relative; Helmbold's formula is an approximation of lifting-surface theory
 # Observed order of convergence of C_L_alpha with box count doubling in both directions.
 ORDER_BAND = (0.8, 1.3)
+# Swept tapered wing (AR 4, taper 0.5, leading edge swept 30 deg) at M = 0.5 on 4 x 8,
+# 8 x 16, 16 x 32 boxes: C_L_alpha 3.99671, 3.92603, 3.88919/rad, observed order 0.940
+# (0.867 one level coarser: first order, approached as the grid is refined), Richardson
+# value 3.84906; the finest grid lies 1.04 % above it.
+SWEPT_ORDER_BAND = (0.90, 1.00)
+SWEPT_FINEST_GAP = (0.005, 0.015)
 # Lifting line 2 pi A/(A + 2) is the A -> infinity limit; the (taper 0.4, near-elliptic)
 # VLM approaches it: relative gap at A = 10, 40 (measured 3.9 %, 1.4 % on 8 x 32 boxes).
 LIFTING_LINE_GAP = {10.0: 0.05, 40.0: 0.02}
@@ -125,21 +134,60 @@ def test_grid_geometry_and_read_only() -> None:
     ],
 )
 def test_grid_rejects_bad_input(field: str, kwargs: dict[str, float]) -> None:
+    """A plain ValueError naming the parameter: the subpackage knows no case fields."""
     base = {"root_chord": 1.0, "tip_chord": 1.0, "semi_span": 1.0} | kwargs
-    with pytest.raises(CaseError, match=field):
+    with pytest.raises(DLMInputError, match=f"^{field}: ") as info:
         trapezoidal_grid(**base)  # type: ignore[arg-type]
+    assert isinstance(info.value, ValueError) and not isinstance(info.value, CaseError)
+    assert info.value.parameter == field
 
 
-def test_aic_rejects_bad_input() -> None:
+@pytest.mark.parametrize(
+    ("parameter", "call"),
+    [
+        ("mach", lambda g: dlm_aic(g, [0.1], 1.0, reference_semi_chord=0.5)),
+        ("reduced_frequency", lambda g: dlm_aic(g, [-0.1], 0.0, reference_semi_chord=0.5)),
+        ("reference_semi_chord", lambda g: dlm_aic(g, [0.1], 0.0, reference_semi_chord=0.0)),
+        ("mach", lambda g: vlm_aic(g, float("nan"))),
+    ],
+)
+def test_aic_rejects_bad_input(parameter: str, call: Callable[[PanelGrid], object]) -> None:
+    with pytest.raises(DLMInputError, match=f"^{parameter}: ") as info:
+        call(_swept_grid())
+    assert not isinstance(info.value, CaseError)
+    assert info.value.parameter == parameter
+
+
+def test_aic_rejects_bad_options() -> None:
     g = _swept_grid()
-    with pytest.raises(CaseError, match="mach"):
-        dlm_aic(g, [0.1], 1.0, reference_semi_chord=0.5)
-    with pytest.raises(CaseError, match="reduced_frequency"):
-        dlm_aic(g, [-0.1], 0.0, reference_semi_chord=0.5)
-    with pytest.raises(CaseError, match="reference_semi_chord"):
-        dlm_aic(g, [0.1], 0.0, reference_semi_chord=0.0)
     with pytest.raises(ValueError, match="spanwise_fit"):
         dlm_aic(g, [0.1], 0.0, reference_semi_chord=0.5, options=AICOptions(spanwise_fit="cubic"))  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="kernel_integrals"):
+        dlm_aic(g, [0.1], 0.0, reference_semi_chord=0.5, options=AICOptions(kernel_integrals="x"))  # type: ignore[arg-type]
+
+
+def test_planform_lays_out_its_trapezoidal_grid() -> None:
+    planform = Planform(1.0, 0.6, 1.2, 0.0, 0.5)
+    grid = planform.grid(chordwise_boxes=2, spanwise_boxes=3)
+    np.testing.assert_array_equal(grid.corners, _swept_grid(2, 3).corners)
+    with pytest.raises(DLMInputError, match="^spanwise_boxes: "):
+        planform.grid(chordwise_boxes=2, spanwise_boxes=0)
+
+
+@pytest.mark.parametrize(
+    ("parameter", "kwargs"),
+    [
+        ("k", {"k": (0.0,)}),
+        ("k", {"k": (0.0, 0.5, 0.5)}),
+        ("k", {"k": (-0.1, 0.5)}),
+        ("extension_step", {"extension_step": 1.0}),
+        ("extension_limit", {"k": (0.0, 2.0), "extension_limit": 1.0}),
+        ("interpolation", {"interpolation": "linear"}),
+    ],
+)
+def test_reduced_frequency_table_rejects_bad_input(parameter: str, kwargs: dict) -> None:
+    with pytest.raises(DLMInputError, match=f"^{parameter}: "):
+        ReducedFrequencyTable(**kwargs)
 
 
 # --- kernel pieces ----------------------------------------------------------------------
@@ -371,6 +419,42 @@ def test_rectangular_aspect_ratio_two() -> None:
     assert AR2_BAND[0] < extrapolated < AR2_BAND[1]
     helmbold = 2 * np.pi * 2 / (2 + np.sqrt(2**2 + 4))
     assert abs(cla[2] / helmbold - 1) < HELMBOLD_AR2
+
+
+def test_swept_wing_convergence_rate() -> None:
+    """Swept tapered wing at M = 0.5: Richardson order and the finest grid's error.
+
+    AR 4 (semi-span 2, mean chord 1), taper 0.5, leading edge swept 30 deg; box counts
+    doubled in both directions, 4 x 8 -> 8 x 16 -> 16 x 32. Measured: C_L_alpha = 3.99671,
+    3.92603, 3.88919 per rad, observed order p = log2(d1/d2) = 0.940 (first order, the
+    uniform spanwise spacing at the tip), Richardson-extrapolated 3.84906; the finest grid
+    is 1.04 % above it. Each is asserted in a band: a wrong kernel, sweep or Mach scaling
+    moves the order off 1 or the limit away.
+    """
+    sizes = ((4, 8), (8, 16), (16, 32))
+    cla = np.array(
+        [
+            steady_lift_slope(
+                trapezoidal_grid(
+                    root_chord=4.0 / 3.0,
+                    tip_chord=2.0 / 3.0,
+                    semi_span=2.0,
+                    tip_leading_edge_x=2.0 * np.tan(np.radians(30.0)),
+                    chordwise_boxes=c,
+                    spanwise_boxes=s,
+                ),
+                0.5,
+            )
+            for c, s in sizes
+        ]
+    )
+    d1, d2 = cla[0] - cla[1], cla[1] - cla[2]
+    assert d1 > 0 and d2 > 0  # monotone: Richardson's estimate applies
+    order = np.log2(d1 / d2)
+    assert SWEPT_ORDER_BAND[0] < order < SWEPT_ORDER_BAND[1]
+    extrapolated = cla[2] - d2 / (2**order - 1)
+    gap = cla[2] / extrapolated - 1
+    assert SWEPT_FINEST_GAP[0] < gap < SWEPT_FINEST_GAP[1]
 
 
 def test_high_aspect_ratio_approaches_lifting_line() -> None:

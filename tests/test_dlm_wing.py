@@ -7,13 +7,21 @@ results for its chapter-4 beams (figures 4.35, 4.51: 60.2 and 53.7 m/s). SI unit
 
 from __future__ import annotations
 
+from dataclasses import FrozenInstanceError, replace
 from importlib import resources
 
 import numpy as np
 import pytest
 
+from aeroflutter.aero.dlm import (
+    DEFAULT_K_VALUES,
+    DLMInputError,
+    QhhTable,
+    ReducedFrequencyTable,
+)
 from aeroflutter.analysis import build_system, run_case
 from aeroflutter.cases.loader import parse_case
+from aeroflutter.errors import CaseError
 from aeroflutter.flutter import solve
 from aeroflutter.studies.thesis_wings import NASTRAN_PK, agard_case_data, beam_case_data
 
@@ -70,7 +78,70 @@ def test_lattice_refinement_changes_little():
 def test_modal_case_without_planform_is_an_input_error():
     data = agard_case_data(0.499, 0.42776, base=AGARD)
     del data["aero"]["planform"]
-    from aeroflutter.errors import CaseError
-
     with pytest.raises(CaseError, match="planform"):
         build_system(parse_case(data))
+
+
+def _small_dlm_beam():
+    data = beam_case_data("uniform", "euler-bernoulli")
+    data["aero"] = {"model": "dlm", "chordwise_boxes": 2, "spanwise_boxes": 4}
+    return parse_case(data)
+
+
+def _with_aero(case, **changes):
+    return replace(case, aero=replace(case.aero, **changes))
+
+
+@pytest.mark.parametrize(
+    ("field", "change"),
+    [
+        ("aero.chordwise_boxes", lambda case: _with_aero(case, chordwise_boxes=0)),
+        ("aero.spanwise_boxes", lambda case: _with_aero(case, spanwise_boxes=-2)),
+        ("flow.mach", lambda case: replace(case, flow=case.flow.model_copy(update={"mach": 1.2}))),
+        (
+            "aero.reference_semi_chord",
+            lambda case: _with_aero(case, reference_semi_chord=float("inf")),
+        ),
+    ],
+)
+def test_case_path_names_the_case_field(field, change):
+    """The doublet lattice's ValueError becomes a CaseError naming the dotted case field.
+
+    The case files' schema refuses these values first; the cases are altered after it so
+    that the lattice itself meets them.
+    """
+    with pytest.raises(CaseError) as info:
+        build_system(change(_small_dlm_beam()))
+    assert info.value.field == field
+    assert isinstance(info.value.__context__, DLMInputError)
+
+
+def test_case_path_names_the_planform_field():
+    case = parse_case(agard_case_data(0.499, 0.42776, base=AGARD))
+    bad = _with_aero(case, planform=replace(case.aero.planform, tip_chord=-0.1))
+    with pytest.raises(CaseError, match="must be a finite number > 0") as info:
+        build_system(bad)
+    assert info.value.field == "aero.planform.tip_chord"
+
+
+def test_the_system_exposes_its_reduced_frequency_table():
+    """Qhh is computed at the MKAERO1-like table's k (and at the extension's, on demand)."""
+    system = build_system(_small_dlm_beam())
+    aero = system.aero
+    assert isinstance(aero, QhhTable)
+    assert aero.table == ReducedFrequencyTable()
+    assert aero.table.k == DEFAULT_K_VALUES and len(aero.table.k) == 25
+    assert aero.table.k[0] == 0.0 and aero.table.k[-1] == pytest.approx(4.0, rel=1e-15)
+    with pytest.raises(FrozenInstanceError):
+        aero.table.k = (0.0, 1.0)  # type: ignore[misc]
+    with pytest.raises(ValueError):
+        aero.k[0] = 1.0
+    # on the table's k, Q(k) is the computed Qhh itself
+    np.testing.assert_allclose(system.aero_matrices(aero.k), aero.values, rtol=1e-12, atol=0)
+    before = aero.table
+    system.aero_matrices(np.array([6.0]))
+    assert aero.table == before.extended_to(6.0)
+    assert aero.table.k[: len(before.k)] == before.k
+    assert aero.table.k[-1] == pytest.approx(before.extension_factor * 6.0, rel=1e-12)
+    assert np.all(np.diff(np.log(aero.table.k[len(before.k) - 1 :])) <= np.log(1.25) + 1e-12)
+    assert aero.values.shape == (len(aero.table.k), system.size, system.size)

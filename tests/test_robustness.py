@@ -174,8 +174,13 @@ def test_negligible_air_gives_no_flutter_and_says_why(tmp_path, capsys):
 
 def test_doublet_lattice_table_is_extended_not_clamped():
     """Q(k) above the table's top is computed there (it equals a direct evaluation)."""
-    from aeroflutter.aero.dlm import trapezoidal_grid
-    from aeroflutter.aero.dlm_model import BoxModes, DLMOptions, dlm_system, generalized_aero_table
+    from aeroflutter.aero.dlm import (
+        BoxModes,
+        DLMOptions,
+        dlm_system,
+        generalized_aero_table,
+        trapezoidal_grid,
+    )
 
     grid = trapezoidal_grid(
         root_chord=1.0,

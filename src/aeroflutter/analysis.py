@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from aeroflutter.aero.dlm import ReducedFrequencyRangeError
 from aeroflutter.aero.dlm_case import dlm_wing_system, wing_planform
-from aeroflutter.aero.dlm_model import ReducedFrequencyRangeError
 from aeroflutter.aero.section_model import typical_section_system
 from aeroflutter.aero.strip import StripOptions, strip_system
 from aeroflutter.cases.common import KGrid, SolverTable, SpeedGrid

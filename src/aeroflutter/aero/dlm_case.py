@@ -1,14 +1,20 @@
-"""A wing case with doublet-lattice aerodynamics: grid, modes on the boxes, system."""
+"""A wing case with doublet-lattice aerodynamics: grid, modes on the boxes, system.
+
+The glue between a case and :mod:`aeroflutter.aero.dlm`: the subpackage raises
+``ValueError`` (:class:`~aeroflutter.aero.dlm.DLMInputError`, naming its parameter);
+here each becomes a :class:`~aeroflutter.errors.CaseError` naming the case field.
+"""
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import numpy as np
 
-from aeroflutter.aero.dlm import PanelGrid, trapezoidal_grid
-from aeroflutter.aero.dlm_model import BoxModes, dlm_system
+from aeroflutter.aero.dlm import BoxModes, DLMInputError, PanelGrid, Planform, dlm_system
 from aeroflutter.aero.spline import beam_surface, plate_spline
 from aeroflutter.aero.strip import interpolate_beam_shapes, numbered_mode_labels
-from aeroflutter.cases.wing import Planform, WingCase
+from aeroflutter.cases.wing import WingCase
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.resources import aero_table_memory, check_memory, spline_memory
@@ -30,14 +36,8 @@ def wing_planform(case: WingCase) -> Planform:
 
 
 def _grid(case: WingCase, planform: Planform) -> PanelGrid:
-    return trapezoidal_grid(
-        root_chord=planform.root_chord,
-        tip_chord=planform.tip_chord,
-        semi_span=planform.semi_span,
-        root_leading_edge_x=planform.root_leading_edge_x,
-        tip_leading_edge_x=planform.tip_leading_edge_x,
-        chordwise_boxes=case.aero.chordwise_boxes,
-        spanwise_boxes=case.aero.spanwise_boxes,
+    return planform.grid(
+        chordwise_boxes=case.aero.chordwise_boxes, spanwise_boxes=case.aero.spanwise_boxes
     )
 
 
@@ -47,8 +47,43 @@ def _reference_semi_chord(case: WingCase, planform: Planform) -> float:
     return 0.25 * (planform.root_chord + planform.tip_chord)  # mean semi-chord
 
 
+# Case field of each parameter of the doublet-lattice functions a wing case sets.
+_CASE_FIELDS = {
+    "mach": "flow.mach",
+    "chordwise_boxes": "aero.chordwise_boxes",
+    "spanwise_boxes": "aero.spanwise_boxes",
+    "reference_semi_chord": "aero.reference_semi_chord",
+}
+_PLANFORM_FIELDS = frozenset(f.name for f in fields(Planform))
+
+
+def _case_error(case: WingCase, error: DLMInputError) -> CaseError:
+    """``error`` as a CaseError naming the case field behind its parameter."""
+    if error.parameter in _PLANFORM_FIELDS:
+        if case.aero.planform is None:  # the trapezoid of the [wing] beam
+            return CaseError("wing", str(error))
+        return CaseError(f"aero.planform.{error.parameter}", error.message)
+    field = _CASE_FIELDS.get(error.parameter)
+    return CaseError("aero", str(error)) if field is None else CaseError(field, error.message)
+
+
 def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> GeneralizedSystem:
-    """The doublet-lattice system of a wing case: modal data (plate spline) or beam modes."""
+    """The doublet-lattice system of a wing case: modal data (plate spline) or beam modes.
+
+    Raises
+    ------
+    CaseError
+        For bad input, naming the case field (``"aero.chordwise_boxes"``, ``"flow.mach"``,
+        ``"aero.planform.root_chord"``, ...), also where the doublet-lattice functions
+        found it.
+    """
+    try:
+        return _dlm_wing_system(case, memory_limit)
+    except DLMInputError as error:
+        raise _case_error(case, error) from None
+
+
+def _dlm_wing_system(case: WingCase, memory_limit: int | None) -> GeneralizedSystem:
     if case.flow.density is None:
         raise CaseError("flow.density", "a wing case needs the air density (> 0)")
     planform = wing_planform(case)

@@ -32,6 +32,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BeforeValidator, Field, ValidationError, model_validator
 
+from aeroflutter.aero.dlm import Planform
 from aeroflutter.cases.common import (
     FlowTable,
     ReferenceTable,
@@ -49,7 +50,7 @@ from aeroflutter.structure.beam import (
 )
 from aeroflutter.structure.solve import StructureOptions
 
-__all__ = ["AeroOptions", "Planform", "WingCase", "parse_wing_case"]
+__all__ = ["AeroOptions", "WingCase", "parse_wing_case"]
 
 
 class PropertyTable(StrictModel):
@@ -179,17 +180,6 @@ class WingCaseFile(StrictModel):
     flow: FlowTable = FlowTable()
     solver: SolverTable = SolverTable()
     reference: ReferenceTable = ReferenceTable()
-
-
-@dataclass(frozen=True, slots=True)
-class Planform:
-    """Trapezoidal planform of a doublet-lattice wing (length unit)."""
-
-    root_chord: float
-    tip_chord: float
-    semi_span: float
-    root_leading_edge_x: float
-    tip_leading_edge_x: float
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,4 +1,4 @@
-"""Planar kernels of the vortex-lattice and doublet-lattice methods (pure, vectorised).
+"""The kernel functions of the vortex- and doublet-lattice methods (planar, pure, vectorised).
 
 Three pieces, each a pure function over broadcast arrays of box pairs (and k):
 
@@ -33,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.aero.dlm_coefficients import KERNEL_FITS
+from aeroflutter.aero.dlm._coefficients import KERNEL_FITS
 
 __all__ = [
     "doublet_line_integral",
@@ -122,7 +122,8 @@ def kernel_integral_i1(
     k1 : ndarray
         ``omega r1 / U`` (>= 0).
     approximation : {"desmarais", "laschka"}
-        Exponential fit of ``1 - u/sqrt(1 + u^2)`` used (:mod:`~.dlm_coefficients`).
+        Exponential fit of ``1 - u/sqrt(1 + u^2)`` used
+        (:mod:`~aeroflutter.aero.dlm._coefficients`).
 
     Returns
     -------

@@ -1,11 +1,11 @@
-"""Exponential fits used in the doublet-lattice kernel integrals.
+"""Kernel approximation coefficients: the exponential fits behind the kernel integral I1.
 
 Both tables approximate, for u >= 0,
 
     1 - u / sqrt(1 + u^2)  ~  sum_n a_n exp(-s_n u),
 
 which turns the kernel integral I1 (Landahl's form of the planar kernel) into closed-form
-sums (:func:`aeroflutter.aero.dlm_kernel.kernel_integral_i1`). ``tests/test_dlm.py``
+sums (:func:`aeroflutter.aero.dlm._kernel.kernel_integral_i1`). ``tests/test_dlm.py``
 checks the fits against the function (Desmarais' to 2.6e-5, Laschka's to 1.4e-3).
 
 References
@@ -24,6 +24,8 @@ References
 from __future__ import annotations
 
 import numpy as np
+
+from aeroflutter.flutter.arrays import readonly_array
 
 __all__ = ["DESMARAIS", "KERNEL_FITS", "LASCHKA"]
 
@@ -58,17 +60,16 @@ _DESMARAIS_A = (
 )
 _DESMARAIS_B = 0.009054814793
 
-# (a_n, s_n) per table, as float arrays.
+# (a_n, s_n) per table, as read-only float arrays.
 LASCHKA = (
-    np.array(_LASCHKA_A),
-    _LASCHKA_C * np.arange(1, len(_LASCHKA_A) + 1, dtype=float),
+    readonly_array(_LASCHKA_A, dtype=float),
+    readonly_array(_LASCHKA_C * np.arange(1, len(_LASCHKA_A) + 1, dtype=float), dtype=float),
 )
 DESMARAIS = (
-    np.array(_DESMARAIS_A),
-    _DESMARAIS_B * 2.0 ** np.arange(1, len(_DESMARAIS_A) + 1, dtype=float),
+    readonly_array(_DESMARAIS_A, dtype=float),
+    readonly_array(
+        _DESMARAIS_B * 2.0 ** np.arange(1, len(_DESMARAIS_A) + 1, dtype=float), dtype=float
+    ),
 )
-for _table in (LASCHKA, DESMARAIS):
-    for _array in _table:
-        _array.setflags(write=False)
 
 KERNEL_FITS = {"laschka": LASCHKA, "desmarais": DESMARAIS}

@@ -1,5 +1,8 @@
 """Panel grids of lifting surfaces for the vortex- and doublet-lattice methods.
 
+This module holds the geometry: the trapezoidal :class:`Planform` (a producer input), the
+boxes of a :class:`PanelGrid`, and the functions that lay them out.
+
 A :class:`PanelGrid` is a set of trapezoidal boxes in the z = 0 plane (x aft, y to the
 right or outboard, z up). Each box carries what the lattice methods need:
 its doublet (bound-vortex) line on the box quarter chord, its receiving (collocation)
@@ -10,7 +13,7 @@ local chord, equal fractions of the span); :meth:`PanelGrid.mirrored` and
 :func:`join_grids` build full-span or multi-surface grids from it.
 
 Only planar grids are accepted (every point at z = 0, normals +z): the kernels in
-:mod:`aeroflutter.aero.dlm_kernel` are the planar ones.
+:mod:`aeroflutter.aero.dlm._kernel` are the planar ones.
 
 References
 ----------
@@ -25,22 +28,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
-from aeroflutter.errors import CaseError
+from aeroflutter.aero.dlm._errors import DLMInputError
+from aeroflutter.flutter.arrays import readonly_array
 
-__all__ = ["PanelGrid", "join_grids", "trapezoidal_grid"]
+__all__ = ["PanelGrid", "Planform", "join_grids", "trapezoidal_grid"]
 
 FloatArray = NDArray[np.float64]
 
 # A point is "in the plane" when |z| is below this fraction of the grid's size.
 _PLANAR_TOLERANCE = 1e-9
-
-
-def _readonly(values: ArrayLike) -> FloatArray:
-    out: FloatArray = np.array(values, dtype=float)
-    out.setflags(write=False)
-    return out
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -84,7 +82,7 @@ class PanelGrid:
 
     def __post_init__(self) -> None:
         for name in PanelGrid.__slots__:
-            object.__setattr__(self, name, _readonly(getattr(self, name)))
+            object.__setattr__(self, name, readonly_array(getattr(self, name), dtype=float))
         n = self.area.shape[0] if self.area.ndim == 1 else -1
         shapes = {
             "corners": (n, 4, 3),
@@ -160,7 +158,7 @@ def join_grids(*grids: PanelGrid) -> PanelGrid:
 
 def _check_positive(name: str, value: float) -> None:
     if not (np.isfinite(value) and value > 0):
-        raise CaseError(name, f"must be a finite number > 0, got {value!r}")
+        raise DLMInputError(name, f"must be a finite number > 0, got {value!r}")
 
 
 def trapezoidal_grid(
@@ -212,10 +210,10 @@ def trapezoidal_grid(
         ("tip_leading_edge_x", tip_leading_edge_x),
     ):
         if not np.isfinite(value):
-            raise CaseError(name, f"must be a finite number, got {value!r}")
+            raise DLMInputError(name, f"must be a finite number, got {value!r}")
     for name, count in (("chordwise_boxes", chordwise_boxes), ("spanwise_boxes", spanwise_boxes)):
         if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 1:
-            raise CaseError(name, f"must be an integer >= 1, got {count!r}")
+            raise DLMInputError(name, f"must be an integer >= 1, got {count!r}")
     eta = np.linspace(0.0, 1.0, spanwise_boxes + 1)  # span fractions of the strip edges
     xi = np.linspace(0.0, 1.0, chordwise_boxes + 1)  # chord fractions of the box edges
     y_edge = eta * semi_span
@@ -252,3 +250,41 @@ def trapezoidal_grid(
         span=span,
         normal=np.tile([0.0, 0.0, 1.0], (s.size, 1)),
     )
+
+
+@dataclass(frozen=True, slots=True)
+class Planform:
+    """Trapezoidal planform of a right half wing, root at y = 0 (length unit).
+
+    Attributes
+    ----------
+    root_chord, tip_chord : float
+        Chords at y = 0 and y = ``semi_span``.
+    semi_span : float
+        Span of the half wing.
+    root_leading_edge_x, tip_leading_edge_x : float
+        x of the leading edge at root and tip; their difference sets the sweep.
+
+    Examples
+    --------
+    >>> Planform(2.0, 1.0, 3.0, 0.0, 0.5).grid(chordwise_boxes=2, spanwise_boxes=3).n_boxes
+    6
+    """
+
+    root_chord: float
+    tip_chord: float
+    semi_span: float
+    root_leading_edge_x: float
+    tip_leading_edge_x: float
+
+    def grid(self, *, chordwise_boxes: int, spanwise_boxes: int) -> PanelGrid:
+        """The boxes of this planform, :func:`trapezoidal_grid`'s CAERO1 layout."""
+        return trapezoidal_grid(
+            root_chord=self.root_chord,
+            tip_chord=self.tip_chord,
+            semi_span=self.semi_span,
+            root_leading_edge_x=self.root_leading_edge_x,
+            tip_leading_edge_x=self.tip_leading_edge_x,
+            chordwise_boxes=chordwise_boxes,
+            spanwise_boxes=spanwise_boxes,
+        )

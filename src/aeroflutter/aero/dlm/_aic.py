@@ -1,4 +1,7 @@
-"""Doublet-lattice aerodynamic influence coefficients of planar lifting surfaces.
+"""The AIC matrix assembly: doublet-lattice influence coefficients of planar surfaces.
+
+This module holds :func:`dlm_aic` (oscillatory), :func:`vlm_aic` (its steady part, the
+vortex lattice), their :class:`AICOptions`, and :func:`steady_lift_slope`.
 
 :func:`dlm_aic` returns Nastran's ``D_jj`` convention: the normalwash at the receiving
 points per unit pressure-coefficient jump on the boxes,
@@ -38,30 +41,22 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from aeroflutter.aero.dlm_grid import PanelGrid, join_grids, trapezoidal_grid
-from aeroflutter.aero.dlm_kernel import (
+from aeroflutter.aero.dlm._errors import DLMInputError
+from aeroflutter.aero.dlm._grid import PanelGrid, join_grids
+from aeroflutter.aero.dlm._kernel import (
     doublet_line_integral,
     horseshoe_normalwash,
     incremental_kernel,
     sample_fractions,
 )
-from aeroflutter.errors import CaseError
 
-__all__ = [
-    "AICOptions",
-    "PanelGrid",
-    "dlm_aic",
-    "join_grids",
-    "steady_lift_slope",
-    "trapezoidal_grid",
-    "vlm_aic",
-]
+__all__ = ["AICOptions", "dlm_aic", "steady_lift_slope", "vlm_aic"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 # Peak bytes per (k, receiving box, sending box, doublet-line sample) element of a chunk:
-# about a dozen float64/complex128 temporaries of the kernel (measured in bench_dlm.py).
+# about a dozen float64/complex128 temporaries of the kernel (benchmarks/bench_dlm.py).
 _BYTES_PER_SAMPLE = 160
 
 
@@ -75,11 +70,12 @@ class AICOptions:
         Fit of the incremental kernel along the doublet line: 5 points (Rodden et al.
         1998) or 3 points (Rodden et al. 1971).
     kernel_integrals : {"desmarais", "laschka"}
-        Exponential fit behind the kernel integral I1 (:mod:`~.dlm_coefficients`).
+        Exponential fit behind the kernel integral I1
+        (:mod:`~aeroflutter.aero.dlm._coefficients`).
     max_chunk_bytes : int
         Bound on the kernel's temporaries: rows of receiving boxes (and blocks of k) are
         processed in chunks of about this size (bytes). The default, 16 MB, keeps them in
-        cache (3.5x faster than 500 MB chunks, bench_dlm.py); the result itself,
+        cache (3.5x faster than 500 MB chunks, benchmarks/bench_dlm.py); the result itself,
         ``16 n_k n_boxes^2`` bytes, comes on top.
     """
 
@@ -90,7 +86,7 @@ class AICOptions:
 
 def _check_mach(mach: float) -> float:
     if not (np.isfinite(mach) and 0.0 <= mach < 1.0):
-        raise CaseError("mach", f"must be in [0, 1) (subsonic), got {mach!r}")
+        raise DLMInputError("mach", f"must be in [0, 1) (subsonic), got {mach!r}")
     return float(mach)
 
 
@@ -133,6 +129,7 @@ def vlm_aic(grid: PanelGrid, mach: float, *, symmetric: bool = True) -> FloatArr
 
     Examples
     --------
+    >>> from aeroflutter.aero.dlm import trapezoidal_grid
     >>> g = trapezoidal_grid(root_chord=1.0, tip_chord=1.0, semi_span=1.0,
     ...                      chordwise_boxes=1, spanwise_boxes=1)
     >>> bool(vlm_aic(g, 0.0)[0, 0] < 0)  # lift induces downwash on its own box
@@ -146,9 +143,9 @@ def vlm_aic(grid: PanelGrid, mach: float, *, symmetric: bool = True) -> FloatArr
 def _check_frequencies(reduced_frequency: ArrayLike, reference_semi_chord: float) -> FloatArray:
     k = np.atleast_1d(np.asarray(reduced_frequency, dtype=float))
     if k.ndim != 1 or k.size == 0 or not np.all(np.isfinite(k)) or np.any(k < 0):
-        raise CaseError("reduced_frequency", "must be finite numbers >= 0 (a 1-D array)")
+        raise DLMInputError("reduced_frequency", "must be finite numbers >= 0 (a 1-D array)")
     if not (np.isfinite(reference_semi_chord) and reference_semi_chord > 0):
-        raise CaseError("reference_semi_chord", f"must be > 0, got {reference_semi_chord!r}")
+        raise DLMInputError("reference_semi_chord", f"must be > 0, got {reference_semi_chord!r}")
     return k
 
 
@@ -218,6 +215,7 @@ def dlm_aic(
 
     Examples
     --------
+    >>> from aeroflutter.aero.dlm import trapezoidal_grid
     >>> g = trapezoidal_grid(root_chord=1.0, tip_chord=1.0, semi_span=2.0,
     ...                      chordwise_boxes=2, spanwise_boxes=4)
     >>> d = dlm_aic(g, [0.0, 0.5], 0.3, reference_semi_chord=0.5)
@@ -254,6 +252,7 @@ def steady_lift_slope(grid: PanelGrid, mach: float, *, symmetric: bool = True) -
 
     Examples
     --------
+    >>> from aeroflutter.aero.dlm import trapezoidal_grid
     >>> g = trapezoidal_grid(root_chord=1.0, tip_chord=1.0, semi_span=1.0,
     ...                      chordwise_boxes=4, spanwise_boxes=8)
     >>> round(steady_lift_slope(g, 0.0), 2)  # rectangular, aspect ratio 2 (converged 2.47)

@@ -1,0 +1,62 @@
+"""The doublet-lattice method: planar lifting surfaces, their AICs and Qhh.
+
+What each module holds:
+
+- ``_grid``: the geometry, :class:`Planform` (a trapezoidal half wing), :class:`PanelGrid`
+  (the boxes), :func:`trapezoidal_grid` (Nastran CAERO1 layout), :func:`join_grids`;
+- ``_coefficients``: the kernel approximation coefficients (Laschka's and Desmarais'
+  exponential fits of ``1 - u/sqrt(1 + u^2)``);
+- ``_kernel``: the kernel functions (horseshoe normalwash, the kernel integral I1, the
+  planar incremental kernel, the doublet-line integral), pure and vectorised;
+- ``_aic``: the AIC matrix assembly, :func:`dlm_aic`, :func:`vlm_aic`,
+  :func:`steady_lift_slope`, :class:`AICOptions`;
+- ``_errors``: :class:`DLMInputError` and :class:`ReducedFrequencyRangeError`, both
+  ``ValueError`` subclasses (this package never raises ``CaseError``);
+- :mod:`~aeroflutter.aero.dlm.system`: the generalized system of a wing on its modes,
+  :func:`dlm_system`, with the Qhh table (:class:`ReducedFrequencyTable`, the k values
+  as Nastran's MKAERO1 gives them, and :class:`QhhTable`, the lazily extended ``Q(k)``).
+
+References
+----------
+.. [1] Albano, E., Rodden, W. P., AIAA J. 7(2), 1969, pp. 279-285, doi:10.2514/3.5086.
+.. [2] Rodden, W. P., Giesing, J. P., Kalman, T. P., AGARD-CP-80-71, 1971.
+.. [3] Rodden, W. P., Taylor, P. F., McIntosh, S. C., J. Aircraft 35(5), 1998,
+   pp. 720-727, doi:10.2514/2.2382.
+"""
+
+from __future__ import annotations
+
+from aeroflutter.aero.dlm._aic import AICOptions, dlm_aic, steady_lift_slope, vlm_aic
+from aeroflutter.aero.dlm._errors import DLMInputError, ReducedFrequencyRangeError
+from aeroflutter.aero.dlm._grid import PanelGrid, Planform, join_grids, trapezoidal_grid
+from aeroflutter.aero.dlm.system import (
+    DEFAULT_K_VALUES,
+    K_EXTENSION_LIMIT,
+    BoxModes,
+    DLMOptions,
+    QhhTable,
+    ReducedFrequencyTable,
+    dlm_system,
+    generalized_aero_table,
+)
+
+__all__ = [
+    "DEFAULT_K_VALUES",
+    "K_EXTENSION_LIMIT",
+    "AICOptions",
+    "BoxModes",
+    "DLMInputError",
+    "DLMOptions",
+    "PanelGrid",
+    "Planform",
+    "QhhTable",
+    "ReducedFrequencyRangeError",
+    "ReducedFrequencyTable",
+    "dlm_aic",
+    "dlm_system",
+    "generalized_aero_table",
+    "join_grids",
+    "steady_lift_slope",
+    "trapezoidal_grid",
+    "vlm_aic",
+]
