@@ -32,6 +32,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BeforeValidator, Field, ValidationError, model_validator
 
+from aeroflutter.aero.dlm import Planform
 from aeroflutter.cases.common import (
     CaseFileBase,
     FlowTable,
@@ -54,7 +55,6 @@ from aeroflutter.structure.solve import StructureOptions
 __all__ = [
     "REFERENCE_STATION",
     "AeroOptions",
-    "Planform",
     "WingCase",
     "parse_wing_case",
     "reference_semi_chord",
@@ -184,17 +184,6 @@ class WingCaseFile(CaseFileBase):
     wing: WingTable | None = None
     structure: StructureTable = StructureTable()
     aero: AeroTable = AeroTable()
-
-
-@dataclass(frozen=True, slots=True)
-class Planform:
-    """Trapezoidal planform of a doublet-lattice wing (length unit)."""
-
-    root_chord: float
-    tip_chord: float
-    semi_span: float
-    root_leading_edge_x: float
-    tip_leading_edge_x: float
 
 
 @dataclass(frozen=True, slots=True)

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from aeroflutter.aero.dlm_model import ReducedFrequencyRangeError
+from aeroflutter.aero.dlm import ReducedFrequencyRangeError
 from aeroflutter.cases.common import SolverSettings
 from aeroflutter.cases.section import SectionCase
 from aeroflutter.errors import AeroflutterWarning, CaseError
