@@ -1,8 +1,7 @@
 """Doublet-lattice wings end to end: modal data or beam modes, splines, DLM, p-k.
 
-References: AGARD 445.6 weakened wing, wind-tunnel flutter points (Yates, AGARD R-765,
-1988, shipped in cases/builtin/agard445); the thesis's MSC Nastran doublet-lattice p-k
-results for its chapter-4 beams (figures 4.35, 4.51: 60.2 and 53.7 m/s). SI units.
+The comparisons with the wind tunnel and with Nastran are in
+``tests/validation/test_dlm_references.py``. SI units.
 """
 
 from __future__ import annotations
@@ -23,24 +22,10 @@ from aeroflutter.cases.loader import parse_case
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter import solve
 from aeroflutter.pipeline import build_system, run_case
-from aeroflutter.studies.thesis_wings import NASTRAN_PK, agard_case_data, beam_case_data
+from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
 
 AGARD = str(resources.files("aeroflutter.cases").joinpath("builtin", "agard445"))
-# Linear potential flow on Yates' calculated modes: a few per cent is the accuracy that
-# doublet-lattice analyses of this wing reach below the transonic dip.
-AGARD_SPEED_TOL = 0.03
-NASTRAN_TAPERED_TOL = 0.02  # the same method (DLM + p-k) on a similar structural model
 K_PK_TOL = 1e-6  # k and p-k solve the same neutral point
-
-
-@pytest.mark.parametrize(
-    ("mach", "density", "speed"),
-    [(0.499, 0.42776, 172.46), (0.901, 0.099468, 296.69)],
-)
-def test_agard_flutter_speed_against_wind_tunnel(mach, density, speed):
-    result = run_case(parse_case(agard_case_data(mach, density, base=AGARD)), method="pk").result
-    assert result.critical is not None
-    assert abs(result.critical.speed - speed) <= AGARD_SPEED_TOL * speed
 
 
 def test_agard_k_and_pk_agree():
@@ -55,11 +40,6 @@ def _beam_dlm(beam: str, method: str = "euler-bernoulli", boxes=(8, 24)):
     data = beam_case_data(beam, method)
     data["aero"] = {"model": "dlm", "chordwise_boxes": boxes[0], "spanwise_boxes": boxes[1]}
     return run_case(parse_case(data), method="pk").result.critical
-
-
-def test_tapered_beam_matches_the_thesis_nastran_result():
-    crit = _beam_dlm("tapered")
-    assert abs(crit.speed - NASTRAN_PK["tapered"]["speed"]) <= NASTRAN_TAPERED_TOL * 53.7
 
 
 @pytest.mark.parametrize("beam", ["uniform", "tapered"])
@@ -100,7 +80,7 @@ def _with_aero(case, **changes):
         ("flow.mach", lambda case: replace(case, flow=case.flow.model_copy(update={"mach": 1.2}))),
         (
             "aero.reference_semi_chord",
-            lambda case: _with_aero(case, reference_semi_chord=float("inf")),
+            lambda case: replace(case, reference_semi_chord=float("inf")),
         ),
     ],
 )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -15,6 +16,10 @@ from aeroflutter.flutter import solve
 from aeroflutter.pipeline import run_case
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.structure.section import TypicalSection
+
+# Random sections meet every numerical note a solver can give (an ambiguous branch match,
+# no onset in range); the properties hold regardless, so the notes are not the subject.
+pytestmark = pytest.mark.filterwarnings("ignore::aeroflutter.errors.AeroflutterWarning")
 
 SCALING_TOL = 1e-6  # a change of units is exact up to the root finder's tolerance
 K_PK_TOL = 0.01  # issue 2: k and p-k within 1 % at g = 0
