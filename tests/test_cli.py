@@ -132,6 +132,7 @@ def test_no_flutter_is_success_with_warning(tmp_path, capsys):
     assert data["critical"] is None and any("no flutter" in w for w in data["warnings"])
 
 
+@pytest.mark.slow
 def test_reproduce_prints_table_and_writes_report(tmp_path, capsys):
     out = tmp_path / "rep"
     assert main(["reproduce", "--out", str(out)]) == 0

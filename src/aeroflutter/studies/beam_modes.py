@@ -47,7 +47,8 @@ _QUANTITIES = ("bending", "torsion")
 class ModalComparisonRow:
     """One quantity of one beam (rad/s): the reference the reconstructed inputs
     reproduce, the thesis's value, ours (same method and discretisation; the Nastran
-    rows: our Euler-Bernoulli); ``note`` is a template filled from ``values``."""
+    rows: our Euler-Bernoulli); ``note`` is a template filled from ``values``.
+    ``beam``, ``method`` and ``mode`` are the row's key."""
 
     case: str
     quantity: str
@@ -58,6 +59,9 @@ class ModalComparisonRow:
     thesis_relative_difference: float
     note: str
     values: tuple[tuple[str, Value], ...] = ()
+    beam: str = ""
+    method: str = ""
+    mode: str = ""
 
 
 @dataclass(frozen=True, slots=True)
@@ -193,6 +197,9 @@ def modal_comparison_rows(beams: tuple[str, ...] = tuple(BEAMS)) -> list[ModalCo
                         thesis_relative_difference=(t - value) / value,
                         note=NOTES[(beam, label_method, q)],
                         values=tuple({**extras, **own}.items()),
+                        beam=beam,
+                        method=label_method,
+                        mode=q,
                     )
                 )
     return rows

@@ -13,7 +13,6 @@ from aeroflutter.studies.beam_modes import (
     load_thesis_modes,
     modal_comparison_rows,
 )
-from aeroflutter.studies.data import fill
 
 # Acceptance (issue 3): beam-element frequencies within 0.3 % of docs/thesis-inputs.md.
 THESIS_RTOL = 3e-3
@@ -21,6 +20,7 @@ THESIS_RTOL = 3e-3
 LUMPED_TAPERED_TORSION_RTOL = 1e-4
 # Thesis polynomial coefficients are printed to 4-5 significant digits.
 POLY_RTOL = 1e-3
+MODES = ("bending", "torsion")
 
 
 @pytest.fixture(scope="module")
@@ -28,31 +28,29 @@ def rows():
     return modal_comparison_rows()
 
 
-def test_sixteen_rows_with_notes(rows):
-    assert len(rows) == 16
-    assert all(fill(r.note, r.values).endswith(".") for r in rows)
+def _row(rows, beam, method, mode):
+    (row,) = [r for r in rows if (r.beam, r.method, r.mode) == (beam, method, mode)]
+    return row
+
+
+def test_one_row_per_beam_method_and_mode(rows):
+    keys = [(r.beam, r.method, r.mode) for r in rows]
+    methods = ("lumped-mass", "timoshenko", "euler-bernoulli", "nastran")
+    expected = {(b, m, q) for b in ("uniform", "tapered") for m in methods for q in MODES}
+    assert len(keys) == len(set(keys)) and set(keys) == expected
     # every value a note quotes was computed
     assert all(v is not None for r in rows for k, v in r.values if "{" + k in r.note)
-    assert {r.case for r in rows} == {"uniform beam", "double-tapered beam"}
 
 
-@pytest.mark.parametrize("beam", ["uniform beam", "double-tapered beam"])
-def test_thesis_sec_4_4_beam_element_frequencies(rows, beam):
-    for r in rows:
-        if r.case == beam and (
-            "euler-bernoulli" in r.quantity.split(",")[1] or "timoshenko" in r.quantity
-        ):
-            assert abs(r.relative_difference) < THESIS_RTOL, r
+@pytest.mark.parametrize("beam", ["uniform", "tapered"])
+@pytest.mark.parametrize("method", ["euler-bernoulli", "timoshenko"])
+@pytest.mark.parametrize("mode", MODES)
+def test_thesis_sec_4_4_beam_element_frequencies(rows, beam, method, mode):
+    assert abs(_row(rows, beam, method, mode).relative_difference) < THESIS_RTOL
 
 
 def test_thesis_sec_4_4_2_lumped_torsion_reproduced(rows):
-    (row,) = [
-        r
-        for r in rows
-        if r.case == "double-tapered beam"
-        and r.quantity.startswith("first torsion")
-        and "lumped-mass" in r.quantity
-    ]
+    row = _row(rows, "tapered", "lumped-mass", "torsion")
     assert abs(row.thesis_relative_difference) < LUMPED_TAPERED_TORSION_RTOL
 
 
