@@ -8,34 +8,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from aeroflutter.records.comparison import ComparisonRow
+
 __all__ = [
     "ComparisonRow",
     "ReportSection",
     "comparison_table_text",
     "write_report",
 ]
-
-
-@dataclass(frozen=True, slots=True)
-class ComparisonRow:
-    """One line of a comparison table.
-
-    ``relative_difference`` is ``(aeroflutter - reference) / reference``; ``thesis`` is
-    the thesis's own value where it printed one.
-    """
-
-    case: str
-    quantity: str
-    reference: float | None
-    thesis: float | None
-    aeroflutter: float | None
-    note: str = ""
-
-    @property
-    def relative_difference(self) -> float | None:
-        if self.reference in (None, 0.0) or self.aeroflutter is None:
-            return None
-        return (self.aeroflutter - self.reference) / self.reference
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,19 +54,14 @@ def _pct(value: float | None) -> str:
 _HEADER = ("case", "quantity", "reference", "thesis", "aeroflutter", "rel. diff.")
 
 
+def _number_cells(r: ComparisonRow) -> tuple[str, str, str, str]:
+    """The row's reference, thesis, aeroflutter and relative-difference cells."""
+    return _fmt(r.reference), _fmt(r.thesis), _fmt(r.aeroflutter), _pct(r.relative_difference)
+
+
 def comparison_table_text(rows: Sequence[ComparisonRow]) -> str:
     """A fixed-width table of the rows (what ``reproduce`` prints)."""
-    cells = [_HEADER] + [
-        (
-            r.case,
-            r.quantity,
-            _fmt(r.reference),
-            _fmt(r.thesis),
-            _fmt(r.aeroflutter),
-            _pct(r.relative_difference),
-        )
-        for r in rows
-    ]
+    cells = [_HEADER] + [(r.case, r.quantity, *_number_cells(r)) for r in rows]
     widths = [max(len(c[i]) for c in cells) for i in range(len(_HEADER))]
     lines = ["  ".join(c[i].ljust(widths[i]) for i in range(len(_HEADER))) for c in cells]
     lines.insert(1, "  ".join("-" * w for w in widths))
@@ -96,11 +71,9 @@ def comparison_table_text(rows: Sequence[ComparisonRow]) -> str:
 def _markdown_table(rows: Sequence[ComparisonRow]) -> list[str]:
     out = ["| " + " | ".join((*_HEADER, "note")) + " |", "|" + "---|" * (len(_HEADER) + 1)]
     for r in rows:
-        out.append(
-            f"| {markdown_escape(r.case)} | {markdown_escape(r.quantity)} | "
-            f"{_fmt(r.reference)} | {_fmt(r.thesis)} | {_fmt(r.aeroflutter)} | "
-            f"{_pct(r.relative_difference)} | {markdown_escape(r.note)} |"
-        )
+        escaped = (markdown_escape(r.case), markdown_escape(r.quantity))
+        cells = (*escaped, *_number_cells(r), markdown_escape(r.note))
+        out.append("| " + " | ".join(cells) + " |")
     return out
 
 
@@ -109,16 +82,7 @@ def _html_table(rows: Sequence[ComparisonRow]) -> str:
     body = "".join(
         "<tr>"
         + "".join(
-            f"<td>{html.escape(x)}</td>"
-            for x in (
-                r.case,
-                r.quantity,
-                _fmt(r.reference),
-                _fmt(r.thesis),
-                _fmt(r.aeroflutter),
-                _pct(r.relative_difference),
-                r.note,
-            )
+            f"<td>{html.escape(x)}</td>" for x in (r.case, r.quantity, *_number_cells(r), r.note)
         )
         + "</tr>"
         for r in rows

@@ -163,16 +163,6 @@ class RectangularSections:
     shear_factor: float | None = None
 
 
-_TABULATED_OPTIONAL = (
-    "chordwise_bending_stiffness",
-    "axial_stiffness",
-    "shear_stiffness",
-    "chordwise_shear_stiffness",
-    "flapwise_rotary_inertia",
-    "chordwise_rotary_inertia",
-)
-
-
 @dataclass(frozen=True, slots=True)
 class TabulatedProperties:
     """Explicit per-length properties (each a :class:`SpanwiseDistribution`).
@@ -273,28 +263,19 @@ class WingProperties:
         cls,
         *,
         semi_span: float,
-        chord: float,
-        mass_per_length: float,
-        inertia_per_length: float,
-        bending_stiffness: float,
-        torsional_stiffness: float,
         elastic_axis: float = 0.0,
         cg_offset: float = 0.0,
-        **optional: float,
+        **properties: float,
     ) -> WingProperties:
-        """A uniform wing from constants (``optional``: the optional TabulatedProperties)."""
-        unknown = set(optional) - set(_TABULATED_OPTIONAL)
+        """A uniform wing from constants: ``properties`` are the fields of
+        :class:`TabulatedProperties` by name (``chord``, ``mass_per_length``,
+        ``inertia_per_length``, ``bending_stiffness``, ``torsional_stiffness`` required, the
+        others optional)."""
+        unknown = set(properties) - set(TabulatedProperties.__dataclass_fields__)
         if unknown:
             raise TypeError(f"unknown properties {sorted(unknown)}")
         c = SpanwiseDistribution.constant
-        tab = TabulatedProperties(
-            c(chord),
-            c(mass_per_length),
-            c(inertia_per_length),
-            c(bending_stiffness),
-            c(torsional_stiffness),
-            **{k: c(v) for k, v in optional.items()},
-        )
+        tab = TabulatedProperties(**{k: c(v) for k, v in properties.items()})
         return cls(float(semi_span), tab, c(elastic_axis), c(cg_offset))
 
     @property

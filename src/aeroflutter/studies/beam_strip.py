@@ -14,17 +14,9 @@ from aeroflutter.pipeline import run_case, solve_system, wing_modes
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.polyfit import polynomial_modes
-from aeroflutter.studies.data import (
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    critical_frequency_hz,
-    critical_speed,
-    quiet,
-    vg_plot,
-)
+from aeroflutter.studies.data import Progress, Row, Section, StudyResult, quiet
 from aeroflutter.studies.references import builtin_toml, nastran_pk
+from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, vg_plot
 from aeroflutter.studies.thesis_wings import beam_case_data
 
 __all__ = [

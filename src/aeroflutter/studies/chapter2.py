@@ -10,17 +10,9 @@ import numpy as np
 from aeroflutter.aero.theodorsen import theodorsen_exact, theodorsen_jones, theodorsen_one_pole
 from aeroflutter.pipeline import Analysis, run_case
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import (
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    Value,
-    critical_speed,
-    quiet,
-    vg_plot,
-)
+from aeroflutter.studies.data import Progress, Row, Section, StudyResult, Value, quiet
 from aeroflutter.studies.references import builtin_case, builtin_toml
+from aeroflutter.studies.solved import critical_speed, vg_plot
 
 __all__ = ["SectionStudy", "TheodorsenStudy", "compute_section", "compute_theodorsen"]
 

@@ -9,17 +9,8 @@ import numpy as np
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import run_case
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import (
-    MapPlot,
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    critical_frequency_hz,
-    critical_speed,
-    quiet,
-    vg_plot,
-)
+from aeroflutter.studies.data import MapPlot, Progress, Row, Section, StudyResult, quiet
+from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, flutter_rows, vg_plot
 from aeroflutter.studies.thesis_wings import SEA_LEVEL_DENSITY, nine_wing_case_data
 
 __all__ = ["NineWingStudy", "compute_nine_wings"]
@@ -65,25 +56,13 @@ def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> Study
             results.append((f"chapter3/{tag}/pk", analysis_to_json(pk_run)))
             u_k, u_pk = critical_speed(k_run), critical_speed(pk_run)
             speed_map[i, j] = np.nan if u_pk is None else u_pk
-            rows.append(
-                Row(
-                    case.name,
-                    "flutter speed [m/s]: p-k vs k",
-                    u_k,
-                    None,
-                    u_pk,
-                    "k-method {u_k} m/s",
-                    (("u_k", None if u_k is None else round(u_k, 2)),),
-                )
-            )
-            rows.append(
-                Row(
-                    case.name,
-                    "flutter frequency [Hz]: p-k vs k",
-                    critical_frequency_hz(k_run),
-                    None,
-                    critical_frequency_hz(pk_run),
-                )
+            rows += flutter_rows(
+                case.name,
+                pk_run,
+                ": p-k vs k",
+                (u_k, critical_frequency_hz(k_run)),
+                note="k-method {u_k} m/s",
+                values=(("u_k", None if u_k is None else round(u_k, 2)),),
             )
             plots.append(
                 vg_plot(

@@ -12,8 +12,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from aeroflutter.pipeline.result import Analysis
-from aeroflutter.records.plot_data import ModeShapes, VgCurves, vg_curves
+from aeroflutter.records.comparison import ComparisonRow
+from aeroflutter.records.plot_data import ModeShapes, VgCurves
 
 __all__ = [
     "MapPlot",
@@ -26,11 +26,8 @@ __all__ = [
     "Value",
     "Values",
     "VgPlot",
-    "critical_frequency_hz",
-    "critical_speed",
     "fill",
     "quiet",
-    "vg_plot",
 ]
 
 Value = float | str | None
@@ -43,16 +40,10 @@ def quiet(message: str) -> None:
 
 
 @dataclass(frozen=True, slots=True)
-class Row:
+class Row(ComparisonRow):
     """One comparison line: case, quantity, the reference (published or computed), the
     thesis's value, ours; ``note`` is a template filled from ``values``."""
 
-    case: str
-    quantity: str
-    reference: float | None
-    thesis: float | None
-    aeroflutter: float | None
-    note: str = ""
     values: Values = ()
 
 
@@ -109,23 +100,6 @@ class StudyResult:
 
     sections: tuple[Section, ...]
     results: tuple[tuple[str, Any], ...] = ()
-
-
-def critical_speed(analysis: Analysis) -> float | None:
-    """Speed of the lowest flutter onset, None without one."""
-    crit = analysis.result.critical
-    return None if crit is None else crit.speed
-
-
-def critical_frequency_hz(analysis: Analysis) -> float | None:
-    """Frequency (Hz) of the lowest flutter onset, None without one."""
-    crit = analysis.result.critical
-    return None if crit is None else crit.frequency_hz
-
-
-def vg_plot(analysis: Analysis, file: str, title: str, speed_label: str) -> VgPlot:
-    """The V-g / V-f plot of a solved case."""
-    return VgPlot(file, title, speed_label, vg_curves(analysis.result))
 
 
 class _Formatter(string.Formatter):

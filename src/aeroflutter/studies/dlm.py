@@ -8,17 +8,9 @@ from dataclasses import dataclass
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import run_case
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import (
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    critical_frequency_hz,
-    critical_speed,
-    quiet,
-    vg_plot,
-)
+from aeroflutter.studies.data import Progress, Row, Section, StudyResult, quiet
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
+from aeroflutter.studies.solved import flutter_rows, vg_plot
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
 
 __all__ = ["AgardStudy", "BeamDlmStudy", "compute_agard", "compute_beam_dlm"]
@@ -58,25 +50,12 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
             run = run_case(parse_case(data), method="pk")
             ours_bending[beam] = run.modes[0].frequency
             results.append((f"dlm/{beam}/{nc}x{ns}", analysis_to_json(run)))
-            grid = f"EB modes, DLM {nc} x {ns}"
-            rows.append(
-                Row(
-                    f"{beam} beam",
-                    f"flutter speed [m/s], {grid}",
-                    nastran["speed"],
-                    None,
-                    critical_speed(run),
-                    "reference: thesis's Nastran DLM p-k",
-                )
-            )
-            rows.append(
-                Row(
-                    f"{beam} beam",
-                    f"flutter frequency [Hz], {grid}",
-                    nastran["frequency_hz"],
-                    None,
-                    critical_frequency_hz(run),
-                )
+            rows += flutter_rows(
+                f"{beam} beam",
+                run,
+                f", EB modes, DLM {nc} x {ns}",
+                (nastran["speed"], nastran["frequency_hz"]),
+                note="reference: thesis's Nastran DLM p-k",
             )
         title = f"{beam} beam: EB modes, DLM, p-k"
         plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]"))
@@ -174,24 +153,14 @@ def compute_agard(spec: AgardStudy, progress: Progress = quiet) -> StudyResult:
         run = run_case(case, method="pk")
         results.append((f"agard445/{mach:g}", analysis_to_json(run)))
         at_thesis = abs(mach - spec.thesis_mach) < 1e-9
-        rows.append(
-            Row(
-                "AGARD 445.6",
-                f"flutter speed [m/s], M = {mach:g}",
-                float(point["flutter_speed_m_s"]),
-                thesis["flutter_speed_nastran"] if at_thesis else None,
-                critical_speed(run),
-                "reference: experiment; thesis: Nastran",
-            )
-        )
-        rows.append(
-            Row(
-                "AGARD 445.6",
-                f"flutter frequency [Hz], M = {mach:g}",
-                float(point["flutter_frequency_hz"]),
-                thesis["flutter_frequency_hz_nastran"] if at_thesis else None,
-                critical_frequency_hz(run),
-            )
+        nastran = (thesis["flutter_speed_nastran"], thesis["flutter_frequency_hz_nastran"])
+        rows += flutter_rows(
+            "AGARD 445.6",
+            run,
+            f", M = {mach:g}",
+            (float(point["flutter_speed_m_s"]), float(point["flutter_frequency_hz"])),
+            nastran if at_thesis else (None, None),
+            note="reference: experiment; thesis: Nastran",
         )
         if at_thesis:
             file = f"dlm_agard445_m{mach:g}_pk.png".replace(".", "", 1)

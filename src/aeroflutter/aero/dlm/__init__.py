@@ -16,12 +16,8 @@ What each module holds:
   :func:`dlm_system`, with the Qhh table (:class:`ReducedFrequencyTable`, the k values
   as Nastran's MKAERO1 gives them, and :class:`QhhTable`, the lazily extended ``Q(k)``).
 
-References
-----------
-.. [1] Albano, E., Rodden, W. P., AIAA J. 7(2), 1969, pp. 279-285, doi:10.2514/3.5086.
-.. [2] Rodden, W. P., Giesing, J. P., Kalman, T. P., AGARD-CP-80-71, 1971.
-.. [3] Rodden, W. P., Taylor, P. F., McIntosh, S. C., J. Aircraft 35(5), 1998,
-   pp. 720-727, doi:10.2514/2.2382.
+The method is Albano & Rodden's (1969) with Rodden, Giesing & Kalman's (1971) kernel and
+Rodden, Taylor & McIntosh's (1998) quartic fit; each module cites the sources it uses.
 """
 
 from __future__ import annotations

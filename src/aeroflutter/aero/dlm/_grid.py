@@ -25,7 +25,8 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +40,11 @@ FloatArray = NDArray[np.float64]
 
 # A point is "in the plane" when |z| is below this fraction of the grid's size.
 _PLANAR_TOLERANCE = 1e-9
+
+
+def _per_box(*shape: int) -> Any:
+    """A :class:`PanelGrid` field: an array of shape ``(n_boxes, *shape)``."""
+    return field(metadata={"box_shape": shape})
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -71,30 +77,21 @@ class PanelGrid:
     order), for the grids :func:`trapezoidal_grid` builds.
     """
 
-    corners: FloatArray
-    doublet_line: FloatArray
-    receiving_points: FloatArray
-    load_points: FloatArray
-    area: FloatArray
-    chord: FloatArray
-    span: FloatArray
-    normal: FloatArray
+    corners: FloatArray = _per_box(4, 3)
+    doublet_line: FloatArray = _per_box(2, 3)
+    receiving_points: FloatArray = _per_box(3)
+    load_points: FloatArray = _per_box(3)
+    area: FloatArray = _per_box()
+    chord: FloatArray = _per_box()
+    span: FloatArray = _per_box()
+    normal: FloatArray = _per_box(3)
 
     def __post_init__(self) -> None:
         for name in PanelGrid.__slots__:
             object.__setattr__(self, name, readonly_array(getattr(self, name), dtype=float))
         n = self.area.shape[0] if self.area.ndim == 1 else -1
-        shapes = {
-            "corners": (n, 4, 3),
-            "doublet_line": (n, 2, 3),
-            "receiving_points": (n, 3),
-            "load_points": (n, 3),
-            "area": (n,),
-            "chord": (n,),
-            "span": (n,),
-            "normal": (n, 3),
-        }
-        for name, shape in shapes.items():
+        for f in fields(self):
+            name, shape = f.name, (n, *f.metadata["box_shape"])
             if getattr(self, name).shape != shape or n < 1:
                 raise ValueError(
                     f"PanelGrid.{name}: shape must be {shape}, got {getattr(self, name).shape}"
@@ -161,97 +158,6 @@ def _check_positive(name: str, value: float) -> None:
         raise DLMInputError(name, f"must be a finite number > 0, got {value!r}")
 
 
-def trapezoidal_grid(
-    *,
-    root_chord: float,
-    tip_chord: float,
-    semi_span: float,
-    root_leading_edge_x: float = 0.0,
-    tip_leading_edge_x: float = 0.0,
-    chordwise_boxes: int = 8,
-    spanwise_boxes: int = 24,
-) -> PanelGrid:
-    """Boxes of a trapezoidal right half wing, root at y = 0 (Nastran CAERO1 layout).
-
-    Parameters
-    ----------
-    root_chord, tip_chord : float
-        Chords at y = 0 and y = ``semi_span`` (length), > 0.
-    semi_span : float
-        Span of the half wing (length), > 0.
-    root_leading_edge_x, tip_leading_edge_x : float
-        x of the leading edge at root and tip (length); their difference sets the sweep.
-    chordwise_boxes, spanwise_boxes : int
-        Equal divisions of the local chord and of the span, >= 1.
-
-    Returns
-    -------
-    PanelGrid
-        ``chordwise_boxes * spanwise_boxes`` boxes, chordwise first, then strip by strip
-        outboard.
-
-    Examples
-    --------
-    >>> g = trapezoidal_grid(root_chord=2.0, tip_chord=1.0, semi_span=3.0,
-    ...                      chordwise_boxes=2, spanwise_boxes=3)
-    >>> g.n_boxes, round(float(g.area.sum()), 12)
-    (6, 4.5)
-    >>> g.receiving_points[0].tolist()  # root strip, front box: 3/4 of its mid-span chord
-    [0.6875, 0.5, 0.0]
-    """
-    for name, value in (
-        ("root_chord", root_chord),
-        ("tip_chord", tip_chord),
-        ("semi_span", semi_span),
-    ):
-        _check_positive(name, value)
-    for name, value in (
-        ("root_leading_edge_x", root_leading_edge_x),
-        ("tip_leading_edge_x", tip_leading_edge_x),
-    ):
-        if not np.isfinite(value):
-            raise DLMInputError(name, f"must be a finite number, got {value!r}")
-    for name, count in (("chordwise_boxes", chordwise_boxes), ("spanwise_boxes", spanwise_boxes)):
-        if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 1:
-            raise DLMInputError(name, f"must be an integer >= 1, got {count!r}")
-    eta = np.linspace(0.0, 1.0, spanwise_boxes + 1)  # span fractions of the strip edges
-    xi = np.linspace(0.0, 1.0, chordwise_boxes + 1)  # chord fractions of the box edges
-    y_edge = eta * semi_span
-    x_le = root_leading_edge_x + eta * (tip_leading_edge_x - root_leading_edge_x)
-    c_edge = root_chord + eta * (tip_chord - root_chord)
-    # Grid nodes: x (strip edge, chord fraction), y (strip edge).
-    x_node = x_le[:, None] + xi[None, :] * c_edge[:, None]
-    y_node = np.broadcast_to(y_edge[:, None], x_node.shape)
-    s, c = (
-        index.ravel()
-        for index in np.meshgrid(  # chordwise index fastest
-            np.arange(spanwise_boxes), np.arange(chordwise_boxes), indexing="ij"
-        )
-    )
-    corner_index = ((s, c), (s + 1, c), (s + 1, c + 1), (s, c + 1))
-    corners = np.stack(
-        [np.stack([x_node[i], y_node[i], np.zeros(s.size)], axis=-1) for i in corner_index],
-        axis=1,
-    )
-    lead_in, lead_out, trail_out, trail_in = (corners[:, i] for i in range(4))
-    doublet_line = np.stack(
-        [0.75 * lead_in + 0.25 * trail_in, 0.75 * lead_out + 0.25 * trail_out], axis=1
-    )
-    lead_mid, trail_mid = 0.5 * (lead_in + lead_out), 0.5 * (trail_in + trail_out)
-    span = lead_out[:, 1] - lead_in[:, 1]
-    chord = trail_mid[:, 0] - lead_mid[:, 0]
-    return PanelGrid(
-        corners=corners,
-        doublet_line=doublet_line,
-        receiving_points=0.25 * lead_mid + 0.75 * trail_mid,
-        load_points=0.75 * lead_mid + 0.25 * trail_mid,
-        area=chord * span,  # a trapezoid's area is its mid-span chord times its width
-        chord=chord,
-        span=span,
-        normal=np.tile([0.0, 0.0, 1.0], (s.size, 1)),
-    )
-
-
 @dataclass(frozen=True, slots=True)
 class Planform:
     """Trapezoidal planform of a right half wing, root at y = 0 (length unit).
@@ -259,9 +165,9 @@ class Planform:
     Attributes
     ----------
     root_chord, tip_chord : float
-        Chords at y = 0 and y = ``semi_span``.
+        Chords at y = 0 and y = ``semi_span``, > 0.
     semi_span : float
-        Span of the half wing.
+        Span of the half wing, > 0.
     root_leading_edge_x, tip_leading_edge_x : float
         x of the leading edge at root and tip; their difference sets the sweep.
 
@@ -274,17 +180,94 @@ class Planform:
     root_chord: float
     tip_chord: float
     semi_span: float
-    root_leading_edge_x: float
-    tip_leading_edge_x: float
+    root_leading_edge_x: float = 0.0
+    tip_leading_edge_x: float = 0.0
 
-    def grid(self, *, chordwise_boxes: int, spanwise_boxes: int) -> PanelGrid:
-        """The boxes of this planform, :func:`trapezoidal_grid`'s CAERO1 layout."""
-        return trapezoidal_grid(
-            root_chord=self.root_chord,
-            tip_chord=self.tip_chord,
-            semi_span=self.semi_span,
-            root_leading_edge_x=self.root_leading_edge_x,
-            tip_leading_edge_x=self.tip_leading_edge_x,
-            chordwise_boxes=chordwise_boxes,
-            spanwise_boxes=spanwise_boxes,
+    def grid(self, *, chordwise_boxes: int = 8, spanwise_boxes: int = 24) -> PanelGrid:
+        """The boxes of this planform, laid out as Nastran's CAERO1 card does.
+
+        Parameters
+        ----------
+        chordwise_boxes, spanwise_boxes : int
+            Equal divisions of the local chord and of the span, >= 1.
+
+        Returns
+        -------
+        PanelGrid
+            ``chordwise_boxes * spanwise_boxes`` boxes, chordwise first, then strip by
+            strip outboard.
+
+        Raises
+        ------
+        DLMInputError
+            Naming the planform field or the division count that is out of range.
+        """
+        for name in ("root_chord", "tip_chord", "semi_span"):
+            _check_positive(name, getattr(self, name))
+        for name in ("root_leading_edge_x", "tip_leading_edge_x"):
+            value = getattr(self, name)
+            if not np.isfinite(value):
+                raise DLMInputError(name, f"must be a finite number, got {value!r}")
+        for name, count in (
+            ("chordwise_boxes", chordwise_boxes),
+            ("spanwise_boxes", spanwise_boxes),
+        ):
+            if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 1:
+                raise DLMInputError(name, f"must be an integer >= 1, got {count!r}")
+        eta = np.linspace(0.0, 1.0, spanwise_boxes + 1)  # span fractions of the strip edges
+        xi = np.linspace(0.0, 1.0, chordwise_boxes + 1)  # chord fractions of the box edges
+        y_edge = eta * self.semi_span
+        x_le = self.root_leading_edge_x + eta * (self.tip_leading_edge_x - self.root_leading_edge_x)
+        c_edge = self.root_chord + eta * (self.tip_chord - self.root_chord)
+        # Grid nodes: x (strip edge, chord fraction), y (strip edge).
+        x_node = x_le[:, None] + xi[None, :] * c_edge[:, None]
+        y_node = np.broadcast_to(y_edge[:, None], x_node.shape)
+        s, c = (
+            index.ravel()
+            for index in np.meshgrid(  # chordwise index fastest
+                np.arange(spanwise_boxes), np.arange(chordwise_boxes), indexing="ij"
+            )
         )
+        corner_index = ((s, c), (s + 1, c), (s + 1, c + 1), (s, c + 1))
+        corners = np.stack(
+            [np.stack([x_node[i], y_node[i], np.zeros(s.size)], axis=-1) for i in corner_index],
+            axis=1,
+        )
+        lead_in, lead_out, trail_out, trail_in = (corners[:, i] for i in range(4))
+        doublet_line = np.stack(
+            [0.75 * lead_in + 0.25 * trail_in, 0.75 * lead_out + 0.25 * trail_out], axis=1
+        )
+        lead_mid, trail_mid = 0.5 * (lead_in + lead_out), 0.5 * (trail_in + trail_out)
+        span = lead_out[:, 1] - lead_in[:, 1]
+        chord = trail_mid[:, 0] - lead_mid[:, 0]
+        return PanelGrid(
+            corners=corners,
+            doublet_line=doublet_line,
+            receiving_points=0.25 * lead_mid + 0.75 * trail_mid,
+            load_points=0.75 * lead_mid + 0.25 * trail_mid,
+            area=chord * span,  # a trapezoid's area is its mid-span chord times its width
+            chord=chord,
+            span=span,
+            normal=np.tile([0.0, 0.0, 1.0], (s.size, 1)),
+        )
+
+
+def trapezoidal_grid(
+    *, chordwise_boxes: int = 8, spanwise_boxes: int = 24, **planform: float
+) -> PanelGrid:
+    """Boxes of a trapezoidal right half wing, root at y = 0 (Nastran CAERO1 layout).
+
+    ``planform`` holds the fields of :class:`Planform` by name (``root_chord``,
+    ``tip_chord``, ``semi_span``; the leading-edge x default to 0): this is
+    ``Planform(**planform).grid(chordwise_boxes=..., spanwise_boxes=...)``.
+
+    Examples
+    --------
+    >>> g = trapezoidal_grid(root_chord=2.0, tip_chord=1.0, semi_span=3.0,
+    ...                      chordwise_boxes=2, spanwise_boxes=3)
+    >>> g.n_boxes, round(float(g.area.sum()), 12)
+    (6, 4.5)
+    >>> g.receiving_points[0].tolist()  # root strip, front box: 3/4 of its mid-span chord
+    [0.6875, 0.5, 0.0]
+    """
+    return Planform(**planform).grid(chordwise_boxes=chordwise_boxes, spanwise_boxes=spanwise_boxes)

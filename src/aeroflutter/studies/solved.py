@@ -1,0 +1,64 @@
+"""What a study reads off a solved case (:class:`~aeroflutter.pipeline.result.Analysis`):
+its flutter onset, the comparison rows of it and its V-g plot, as :mod:`.data` types."""
+
+from __future__ import annotations
+
+from aeroflutter.pipeline.result import Analysis
+from aeroflutter.records.plot_data import vg_curves
+from aeroflutter.studies.data import Row, Values, VgPlot
+
+__all__ = ["critical_frequency_hz", "critical_speed", "flutter_rows", "vg_plot"]
+
+
+def critical_speed(analysis: Analysis) -> float | None:
+    """Speed of the lowest flutter onset, None without one."""
+    crit = analysis.result.critical
+    return None if crit is None else crit.speed
+
+
+def critical_frequency_hz(analysis: Analysis) -> float | None:
+    """Frequency (Hz) of the lowest flutter onset, None without one."""
+    crit = analysis.result.critical
+    return None if crit is None else crit.frequency_hz
+
+
+def flutter_rows(
+    case: str,
+    analysis: Analysis,
+    condition: str,
+    reference: tuple[float | None, float | None],
+    thesis: tuple[float | None, float | None] = (None, None),
+    note: str = "",
+    values: Values = (),
+) -> tuple[Row, Row]:
+    """The flutter speed [m/s] and frequency [Hz] rows of a solved case.
+
+    ``condition`` follows each quantity (``", M = 0.5"``); ``reference`` and ``thesis``
+    are the (speed, frequency) it is compared with; ``note``, filled from ``values``,
+    goes on the speed row.
+    """
+    speed_reference, frequency_reference = reference
+    speed_thesis, frequency_thesis = thesis
+    return (
+        Row(
+            case,
+            f"flutter speed [m/s]{condition}",
+            speed_reference,
+            speed_thesis,
+            critical_speed(analysis),
+            note,
+            values,
+        ),
+        Row(
+            case,
+            f"flutter frequency [Hz]{condition}",
+            frequency_reference,
+            frequency_thesis,
+            critical_frequency_hz(analysis),
+        ),
+    )
+
+
+def vg_plot(analysis: Analysis, file: str, title: str, speed_label: str) -> VgPlot:
+    """The V-g / V-f plot of a solved case."""
+    return VgPlot(file, title, speed_label, vg_curves(analysis.result))
