@@ -250,6 +250,11 @@ class QhhTable:
         """The Mach number of the table (the only one the operator accepts)."""
         return self._mach
 
+    @property
+    def reference_semi_chord(self) -> float:
+        """b_ref of the table's reduced frequencies."""
+        return self._b
+
     def _compute(self, k: NDArray[np.float64]) -> NDArray[np.complex128]:
         return generalized_aero_table(
             self._grid,
@@ -308,14 +313,14 @@ def dlm_system(
     frequencies at which Qhh was computed.
     """
     table = QhhTable(grid, modes, mach, reference_semi_chord, options)
-    return GeneralizedSystem(
+    return GeneralizedSystem(  # the system's Mach number and b_ref are the table's
         mass=mass,
         damping=np.zeros_like(mass),
         stiffness=stiffness,
         aero=table,
-        reference_semi_chord=reference_semi_chord,
+        reference_semi_chord=table.reference_semi_chord,
         density=density,
-        mach=mach,
+        mach=table.mach,
         structural_damping=structural_damping,
         dof_labels=dof_labels,
         dof_types=dof_types,
