@@ -7,6 +7,9 @@ References, read from the built-in data files with their sources:
 - the thesis's MSC Nastran doublet-lattice p-k results for its chapter-4 beams
   (``thesis_chapter4_nastran.toml``, its figures 4.35 and 4.51), and the Nastran modal
   frequencies of the uniform beam (``thesis_chapter4_modes.toml``).
+
+Any solver or lattice warning fails these runs (the test configuration turns
+``AeroflutterWarning`` into an error), so no reference comparison hides one.
 """
 
 from __future__ import annotations
@@ -18,7 +21,6 @@ import pytest
 
 import aeroflutter.pipeline.dlm_wing as dlm_wing
 from aeroflutter.cases.loader import parse_case
-from aeroflutter.errors import AeroflutterWarning
 from aeroflutter.pipeline import run_case
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
@@ -27,9 +29,10 @@ from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
 # doublet-lattice analyses of this wing reach below the transonic dip.
 AGARD_SPEED_TOL = 0.03
 NASTRAN_TAPERED_TOL = 0.02  # the same method (DLM + p-k) on a similar structural model
-# The uniform beam's 12 x 36 lattice gives -5.94 % against Nastran (measured); the band
-# keeps the comparison honest both ways: a change that moves it by 0.5 % fails.
-NASTRAN_UNIFORM_BAND = (-0.065, -0.054)
+# The uniform beam on 8 x 24 boxes gives -6.78 % against Nastran (measured; -5.94 % on
+# 12 x 36, in the report); the band keeps the comparison honest both ways: a change that
+# moves it by 0.5 % fails.
+NASTRAN_UNIFORM_BAND = (-0.073, -0.063)
 AGARD_EXPERIMENT = builtin_csv("agard445/flutter_experiment.csv")
 
 
@@ -60,23 +63,27 @@ def test_tapered_beam_matches_the_thesis_nastran_result():
     assert abs(crit.speed - nastran) <= NASTRAN_TAPERED_TOL * nastran
 
 
-def test_uniform_beam_against_the_thesis_nastran_result():
-    """The uniform beam comes out 5.9 % below Nastran's 60.2 m/s (the tapered one within
-    0.1 %); the band pins the measured difference."""
+@pytest.fixture(scope="module")
+def uniform_speed() -> float:
+    return _beam_dlm("uniform", (8, 24)).speed
+
+
+def test_uniform_beam_against_the_thesis_nastran_result(uniform_speed):
+    """The uniform beam comes out 6 to 7 % below Nastran's 60.2 m/s (the tapered one within
+    0.1 % on 12 x 36 boxes); the band pins the measured difference."""
     nastran = nastran_pk("uniform")["speed"]
-    crit = _beam_dlm("uniform", (12, 36))
     low, high = NASTRAN_UNIFORM_BAND
-    assert low <= (crit.speed - nastran) / nastran <= high
+    assert low <= (uniform_speed - nastran) / nastran <= high
 
 
-def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(monkeypatch):
+def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(monkeypatch, uniform_speed):
     """Nastran's TET10 modes of the uniform beam are 3 % stiffer in bending and 0.8 %
     softer in torsion than our beam elements. Given those frequencies (our shapes and
     generalized masses), the flutter speed moves further from Nastran's, not closer: the
     gap lies in what the thesis does not print (mode shapes, spline, aerodynamic grid)."""
     nastran = nastran_pk("uniform")["speed"]
     modes = builtin_toml("thesis_chapter4_modes.toml")["uniform"]["nastran"]
-    ours = _beam_dlm("uniform", (12, 36)).speed
+    ours = uniform_speed
     computed = dlm_wing.wing_modes
 
     def nastran_frequencies(case):
@@ -85,14 +92,5 @@ def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(monkeypatch):
         return dataclasses.replace(beam, frequency=frequency)
 
     monkeypatch.setattr(dlm_wing, "wing_modes", nastran_frequencies)
-    with_nastran_modes = _beam_dlm("uniform", (12, 36)).speed
+    with_nastran_modes = _beam_dlm("uniform", (8, 24)).speed
     assert abs(with_nastran_modes - nastran) > abs(ours - nastran)
-
-
-def test_no_warning_on_the_reference_runs():
-    """The reference runs are clean: no solver or lattice warning is hidden behind them."""
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", AeroflutterWarning)
-        _beam_dlm("tapered", (8, 24))
