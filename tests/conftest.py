@@ -1,4 +1,5 @@
-"""Shared fixtures: the thesis's chapter-2 sections."""
+"""Shared fixtures: the thesis's chapter-2 sections, and the chapter-4 beams on the
+doublet lattice (solved once per session, read by several tests)."""
 
 from __future__ import annotations
 
@@ -39,3 +40,29 @@ def fung_system():
 @pytest.fixture
 def flap_system():
     return typical_section_system(flap_section())
+
+
+def beam_on_lattice(beam: str, boxes: tuple[int, int]):
+    """The p-k flutter onset of a chapter-4 beam (Euler-Bernoulli modes) on the doublet
+    lattice of ``boxes`` (chordwise, spanwise)."""
+    from aeroflutter.cases.loader import parse_case
+    from aeroflutter.pipeline import run_case
+    from aeroflutter.studies.thesis_wings import beam_case_data
+
+    data = beam_case_data(beam, "euler-bernoulli")
+    data["aero"] = {"model": "dlm", "chordwise_boxes": boxes[0], "spanwise_boxes": boxes[1]}
+    return run_case(parse_case(data), method="pk").result.critical
+
+
+@pytest.fixture(scope="session")
+def fresh_lattice_beam():
+    """:func:`beam_on_lattice`, solved on each call (for tests that patch the pipeline)."""
+    return beam_on_lattice
+
+
+@pytest.fixture(scope="session")
+def lattice_beam():
+    """:func:`beam_on_lattice`, each (beam, boxes) solved once per test session."""
+    from functools import cache
+
+    return cache(beam_on_lattice)

@@ -36,22 +36,16 @@ def test_agard_k_and_pk_agree():
     assert abs(u_k - u_pk) <= K_PK_TOL * u_pk
 
 
-def _beam_dlm(beam: str, method: str = "euler-bernoulli", boxes=(8, 24)):
-    data = beam_case_data(beam, method)
-    data["aero"] = {"model": "dlm", "chordwise_boxes": boxes[0], "spanwise_boxes": boxes[1]}
-    return run_case(parse_case(data), method="pk").result.critical
-
-
 @pytest.mark.parametrize("beam", ["uniform", "tapered"])
-def test_doublet_lattice_above_strip_theory(beam):
+def test_doublet_lattice_above_strip_theory(beam, lattice_beam):
     """The thesis's conclusion: strip theory (no tip loss) is the conservative one."""
     strip = run_case(parse_case(beam_case_data(beam, "euler-bernoulli")), method="pk")
-    assert _beam_dlm(beam).speed > strip.result.critical.speed
+    assert lattice_beam(beam, (8, 24)).speed > strip.result.critical.speed
 
 
-def test_lattice_refinement_changes_little():
-    coarse = _beam_dlm("tapered", boxes=(6, 16)).speed
-    fine = _beam_dlm("tapered", boxes=(8, 24)).speed
+def test_lattice_refinement_changes_little(lattice_beam):
+    coarse = lattice_beam("tapered", (6, 16)).speed
+    fine = lattice_beam("tapered", (8, 24)).speed
     assert abs(fine - coarse) <= 0.02 * fine
 
 

@@ -23,7 +23,7 @@ import aeroflutter.pipeline.dlm_wing as dlm_wing
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import run_case
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
-from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
+from aeroflutter.studies.thesis_wings import agard_case_data
 
 # Linear potential flow on Yates' calculated modes: a few per cent is the accuracy that
 # doublet-lattice analyses of this wing reach below the transonic dip.
@@ -51,21 +51,15 @@ def test_agard_flutter_speed_against_wind_tunnel(mach):
     assert abs(result.critical.speed - measured) <= AGARD_SPEED_TOL * measured
 
 
-def _beam_dlm(beam: str, boxes: tuple[int, int]):
-    data = beam_case_data(beam, "euler-bernoulli")
-    data["aero"] = {"model": "dlm", "chordwise_boxes": boxes[0], "spanwise_boxes": boxes[1]}
-    return run_case(parse_case(data), method="pk").result.critical
-
-
-def test_tapered_beam_matches_the_thesis_nastran_result():
+def test_tapered_beam_matches_the_thesis_nastran_result(lattice_beam):
     nastran = nastran_pk("tapered")["speed"]
-    crit = _beam_dlm("tapered", (8, 24))
+    crit = lattice_beam("tapered", (8, 24))
     assert abs(crit.speed - nastran) <= NASTRAN_TAPERED_TOL * nastran
 
 
 @pytest.fixture(scope="module")
-def uniform_speed() -> float:
-    return _beam_dlm("uniform", (8, 24)).speed
+def uniform_speed(lattice_beam) -> float:
+    return lattice_beam("uniform", (8, 24)).speed
 
 
 def test_uniform_beam_against_the_thesis_nastran_result(uniform_speed):
@@ -76,7 +70,9 @@ def test_uniform_beam_against_the_thesis_nastran_result(uniform_speed):
     assert low <= (uniform_speed - nastran) / nastran <= high
 
 
-def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(monkeypatch, uniform_speed):
+def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(
+    monkeypatch, uniform_speed, fresh_lattice_beam
+):
     """Nastran's TET10 modes of the uniform beam are 3 % stiffer in bending and 0.8 %
     softer in torsion than our beam elements. Given those frequencies (our shapes and
     generalized masses), the flutter speed moves further from Nastran's, not closer: the
@@ -92,5 +88,5 @@ def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(monkeypatch, u
         return dataclasses.replace(beam, frequency=frequency)
 
     monkeypatch.setattr(dlm_wing, "wing_modes", nastran_frequencies)
-    with_nastran_modes = _beam_dlm("uniform", (8, 24)).speed
+    with_nastran_modes = fresh_lattice_beam("uniform", (8, 24)).speed
     assert abs(with_nastran_modes - nastran) > abs(ours - nastran)
