@@ -19,9 +19,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-import aeroflutter.pipeline.dlm_wing as dlm_wing
 from aeroflutter.cases.loader import parse_case
-from aeroflutter.pipeline import run_case
+from aeroflutter.pipeline import build_system, run_case, solve_system, wing_modes
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
 from aeroflutter.studies.thesis_wings import agard_case_data
 
@@ -70,23 +69,17 @@ def test_uniform_beam_against_the_thesis_nastran_result(uniform_speed):
     assert low <= (uniform_speed - nastran) / nastran <= high
 
 
-def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(
-    monkeypatch, uniform_speed, fresh_lattice_beam
-):
+def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(uniform_speed):
     """Nastran's TET10 modes of the uniform beam are 3 % stiffer in bending and 0.8 %
     softer in torsion than our beam elements. Given those frequencies (our shapes and
     generalized masses), the flutter speed moves further from Nastran's, not closer: the
     gap lies in what the thesis does not print (mode shapes, spline, aerodynamic grid)."""
     nastran = nastran_pk("uniform")["speed"]
     modes = builtin_toml("thesis_chapter4_modes.toml")["uniform"]["nastran"]
-    ours = uniform_speed
-    computed = dlm_wing.wing_modes
-
-    def nastran_frequencies(case):
-        beam = computed(case)
-        frequency = np.array([modes["bending"], modes["torsion"]])
-        return dataclasses.replace(beam, frequency=frequency)
-
-    monkeypatch.setattr(dlm_wing, "wing_modes", nastran_frequencies)
-    with_nastran_modes = fresh_lattice_beam("uniform", (8, 24)).speed
-    assert abs(with_nastran_modes - nastran) > abs(ours - nastran)
+    data = beam_case_data("uniform", "euler-bernoulli")
+    data["aero"] = {"model": "dlm", "chordwise_boxes": 8, "spanwise_boxes": 24}
+    case = parse_case(data)
+    frequency = np.array([modes["bending"], modes["torsion"]])
+    system = build_system(case, modes=dataclasses.replace(wing_modes(case), frequency=frequency))
+    with_nastran_modes = solve_system(case, system, "pk").critical.speed
+    assert abs(with_nastran_modes - nastran) > abs(uniform_speed - nastran)

@@ -19,6 +19,7 @@ from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.pipeline.modes import modal_data, wing_modes
 from aeroflutter.resources import aero_table_memory, check_memory, spline_memory
+from aeroflutter.structure.modes import Modes
 
 __all__ = ["dlm_wing_system", "wing_planform"]
 
@@ -60,7 +61,9 @@ def _case_error(case: WingCase, error: DLMInputError) -> CaseError:
     return CaseError("aero", str(error)) if field is None else CaseError(field, error.message)
 
 
-def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> GeneralizedSystem:
+def dlm_wing_system(
+    case: WingCase, *, memory_limit: int | None = None, modes: Modes | None = None
+) -> GeneralizedSystem:
     """The doublet-lattice system of a wing case: modal data (plate spline) or beam modes.
 
     Raises
@@ -71,12 +74,14 @@ def dlm_wing_system(case: WingCase, *, memory_limit: int | None = None) -> Gener
         found it.
     """
     try:
-        return _dlm_wing_system(case, memory_limit)
+        return _dlm_wing_system(case, memory_limit, modes)
     except DLMInputError as error:
         raise _case_error(case, error) from None
 
 
-def _dlm_wing_system(case: WingCase, memory_limit: int | None) -> GeneralizedSystem:
+def _dlm_wing_system(
+    case: WingCase, memory_limit: int | None, given: Modes | None
+) -> GeneralizedSystem:
     if case.flow.density is None:
         raise CaseError("flow.density", "a wing case needs the air density (> 0)")
     planform = wing_planform(case)
@@ -103,7 +108,7 @@ def _dlm_wing_system(case: WingCase, memory_limit: int | None) -> GeneralizedSys
     elif case.wing is None:
         raise CaseError("wing", "beam modes need the [wing] table")
     else:
-        beam = wing_modes(case)
+        beam = wing_modes(case) if given is None else given
         props_load = case.wing.evaluate(load[:, 1])
         props_recv = case.wing.evaluate(receiving[:, 1])
         mid = 0.5 * planform.root_chord + planform.root_leading_edge_x  # straight mid-chord

@@ -12,12 +12,19 @@ from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.pipeline.dlm_wing import dlm_wing_system
 from aeroflutter.pipeline.modes import wing_modes
+from aeroflutter.structure.modes import Modes
 
 __all__ = ["build_system", "strip_options"]
 
 
-def build_system(case: Any, *, memory_limit: int | None = None) -> GeneralizedSystem:
-    """The generalized system of a validated case (dispatch on its type)."""
+def build_system(
+    case: Any, *, memory_limit: int | None = None, modes: Modes | None = None
+) -> GeneralizedSystem:
+    """The generalized system of a validated case (dispatch on its type).
+
+    ``modes`` replaces the beam modes a wing case would compute (e.g. the same shapes at
+    another model's frequencies); modal-data cases read theirs from their files.
+    """
     if isinstance(case, SectionCase):
         return typical_section_system(
             case.section,
@@ -29,8 +36,8 @@ def build_system(case: Any, *, memory_limit: int | None = None) -> GeneralizedSy
         if case.flow.density is None:
             raise CaseError("flow.density", "a wing case needs the air density (> 0)")
         if case.aero.model == "dlm":
-            return dlm_wing_system(case, memory_limit=memory_limit)
-        return _strip_wing_system(case)
+            return dlm_wing_system(case, memory_limit=memory_limit, modes=modes)
+        return _strip_wing_system(case, modes)
     raise TypeError(f"no producer for {type(case).__name__}")
 
 
@@ -44,13 +51,13 @@ def strip_options(case: WingCase) -> StripOptions:
     )
 
 
-def _strip_wing_system(case: WingCase) -> GeneralizedSystem:
+def _strip_wing_system(case: WingCase, modes: Modes | None) -> GeneralizedSystem:
     if case.wing is None:
         raise CaseError("wing", "strip theory needs the [wing] table (chord, elastic axis, mass)")
     assert case.flow.density is not None  # checked by build_system
     return strip_system(
         case.wing,
-        wing_modes(case),
+        wing_modes(case) if modes is None else modes,
         density=case.flow.density,
         mach=case.flow.mach,
         structural_damping=case.solver.structural_damping or 0.0,

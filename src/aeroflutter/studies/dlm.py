@@ -3,14 +3,18 @@ Nastran p-k, and AGARD 445.6 against the wind tunnel (with the thesis's tables 4
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
 
 from aeroflutter.cases.loader import parse_case
-from aeroflutter.pipeline import run_case
+from aeroflutter.pipeline import Analysis, build_system, run_case, solve_system, wing_modes
+from aeroflutter.pipeline.run import analysis_of
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import Progress, Row, Section, StudyResult, quiet
+from aeroflutter.studies.data import Progress, Row, Section, StudyResult, Value, quiet
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
-from aeroflutter.studies.solved import flutter_rows, vg_plot
+from aeroflutter.studies.solved import critical_speed, flutter_rows, vg_plot
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
 
 __all__ = ["AgardStudy", "BeamDlmStudy", "compute_agard", "compute_beam_dlm"]
@@ -28,11 +32,27 @@ class BeamDlmStudy:
 _BEAMS_TEXT = (
     "The thesis's Nastran comparison run inside aeroflutter: Euler-Bernoulli modes "
     "(200 elements, 1 bending + 1 torsion), beam spline (rigid chords), doublet "
-    "lattice on the beam's planform, p-k. Nastran's own modes came from a TET10 "
-    "solid model with {nastran_bending_pct:.0f} % higher bending frequency on the uniform "
-    "beam ({nastran_bending:.5g} against our {ours_bending:.4g} rad/s), which accounts for "
-    "part of the remaining difference."
+    "lattice on the beam's planform, p-k. Nastran's own modes of the uniform beam came "
+    "from a TET10 solid model: {nastran_bending:.5g} and {nastran_torsion:.5g} rad/s "
+    "against our {ours_bending:.4g} and {ours_torsion:.4g}. Given Nastran's two "
+    "frequencies on our shapes and generalized masses, the uniform beam flutters at "
+    "{at_nastran_speed:.4g} m/s ({at_nastran_pct:+.1f} % against Nastran, "
+    "{ours_pct:+.1f} % with our frequencies, on {nc} x {ns} boxes): the modal frequencies "
+    "do not explain the difference, which lies in what the thesis does not print (its "
+    "mode shapes, spline and aerodynamic grid)."
 )
+
+
+def _at_nastran_frequencies(
+    data: dict[str, Any], nastran: dict[str, Any]
+) -> tuple[Analysis, Analysis]:
+    """The uniform beam with our modes, and with our shapes at Nastran's frequencies."""
+    case = parse_case(data)
+    ours = run_case(case, method="pk")
+    modes = wing_modes(case)
+    shifted = replace(modes, frequency=np.array([nastran["bending"], nastran["torsion"]]))
+    system = build_system(case, modes=shifted)
+    return ours, analysis_of(case, system, solve_system(case, system, "pk"))
 
 
 def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyResult:
@@ -40,7 +60,6 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
     rows: list[Row] = []
     plots = []
     results = []
-    ours_bending: dict[str, float] = {}
     for beam in spec.beams:
         nastran = nastran_pk(beam)
         for nc, ns in spec.boxes:
@@ -48,7 +67,6 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
             data = beam_case_data(beam, "euler-bernoulli")
             data["aero"] = {"model": "dlm", "chordwise_boxes": nc, "spanwise_boxes": ns}
             run = run_case(parse_case(data), method="pk")
-            ours_bending[beam] = run.modes[0].frequency
             results.append((f"dlm/{beam}/{nc}x{ns}", analysis_to_json(run)))
             rows += flutter_rows(
                 f"{beam} beam",
@@ -59,15 +77,36 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
             )
         title = f"{beam} beam: EB modes, DLM, p-k"
         plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]"))
-    nastran_bending = float(
-        builtin_toml("thesis_chapter4_modes.toml")["uniform"]["nastran"]["bending"]
-    )
-    ours = ours_bending.get("uniform")
-    values = (
-        ("nastran_bending", nastran_bending),
-        ("ours_bending", ours),
-        ("nastran_bending_pct", None if ours is None else 100 * (nastran_bending - ours) / ours),
-    )
+    values: tuple[tuple[str, Value], ...] = ()
+    if "uniform" in spec.beams:
+        nc, ns = spec.boxes[0]
+        progress(f"  uniform beam at Nastran's modal frequencies, {nc} x {ns} boxes: p-k")
+        nastran_modes = builtin_toml("thesis_chapter4_modes.toml")["uniform"]["nastran"]
+        data = beam_case_data("uniform", "euler-bernoulli")
+        data["aero"] = {"model": "dlm", "chordwise_boxes": nc, "spanwise_boxes": ns}
+        ours, shifted = _at_nastran_frequencies(data, nastran_modes)
+        reference = nastran_pk("uniform")["speed"]
+        rows.append(
+            Row(
+                "uniform beam",
+                f"flutter speed [m/s], EB shapes at Nastran's frequencies, DLM {nc} x {ns}",
+                reference,
+                None,
+                critical_speed(shifted),
+                "reference: thesis's Nastran DLM p-k",
+            )
+        )
+        values = (
+            ("nastran_bending", float(nastran_modes["bending"])),
+            ("nastran_torsion", float(nastran_modes["torsion"])),
+            ("ours_bending", ours.modes[0].frequency),
+            ("ours_torsion", ours.modes[1].frequency),
+            ("at_nastran_speed", critical_speed(shifted)),
+            ("at_nastran_pct", _pct(critical_speed(shifted), reference)),
+            ("ours_pct", _pct(critical_speed(ours), reference)),
+            ("nc", nc),
+            ("ns", ns),
+        )
     section = Section(
         "Chapter 4: the beams with aeroflutter's doublet lattice",
         (_BEAMS_TEXT,),
@@ -76,6 +115,10 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
         tuple(plots),
     )
     return StudyResult((section,), tuple(results))
+
+
+def _pct(value: float | None, reference: float) -> float | None:
+    return None if value is None else 100.0 * (value - reference) / reference
 
 
 @dataclass(frozen=True, slots=True)
