@@ -55,12 +55,6 @@ def beam_on_lattice(beam: str, boxes: tuple[int, int]):
 
 
 @pytest.fixture(scope="session")
-def fresh_lattice_beam():
-    """:func:`beam_on_lattice`, solved on each call (for tests that patch the pipeline)."""
-    return beam_on_lattice
-
-
-@pytest.fixture(scope="session")
 def lattice_beam():
     """:func:`beam_on_lattice`, each (beam, boxes) solved once per test session."""
     from functools import cache

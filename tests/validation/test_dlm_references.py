@@ -22,7 +22,7 @@ import pytest
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import build_system, run_case, solve_system, wing_modes
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
-from aeroflutter.studies.thesis_wings import agard_case_data
+from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
 
 # Linear potential flow on Yates' calculated modes: a few per cent is the accuracy that
 # doublet-lattice analyses of this wing reach below the transonic dip.
