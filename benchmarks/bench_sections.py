@@ -16,7 +16,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.flutter import KOptions, PKOptions, solve_k, solve_pk
+from aeroflutter.flutter import KOptions, PKOptions, solve
 from aeroflutter.flutter.pk_roots import pk_damping, ranked_roots, state_roots
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.flutter.tracking import match_cost
@@ -89,14 +89,14 @@ def main() -> None:
         density=0.002378,
     )
     k = np.linspace(0.01, 2.0, 2000)
-    t_vec, r = _best_of(lambda: solve_k(fung, k, options=KOptions(refine=False)))
+    t_vec, r = _best_of(lambda: solve(fung, k, method="k", options=KOptions(refine=False)))
     t_loop, u_loop = _best_of(lambda: k_sweep_loop(fung, k), repeat=3)
     print(
         f"2-DOF k sweep, 2000 k: vectorised {1e3 * t_vec:.1f} ms, per-k loop "
         f"{1e3 * t_loop:.1f} ms, ratio {t_loop / t_vec:.1f}x "
         f"(U_F {r.critical.speed:.3f} vs {u_loop:.3f} ft/s)"
     )
-    t_ref, r_ref = _best_of(lambda: solve_k(fung, k))
+    t_ref, r_ref = _best_of(lambda: solve(fung, k, method="k"))
     print(
         f"  with Brent refinement of the crossing: {1e3 * t_ref:.1f} ms, "
         f"U_F {r_ref.critical.speed:.4f}"
@@ -105,7 +105,7 @@ def main() -> None:
     flap = FlapParameters(0.6, 0.0125, 0.05, 0.2, 1 / 0.2108)
     three = typical_section_system(TypicalSection(1.0, -0.4, 0.2, 0.25, 40.0, 1.0, 2.0, flap=flap))
     speeds = np.linspace(1.0, 12.0, 200)
-    t_vec, r = _best_of(lambda: solve_pk(three, speeds, options=PKOptions(refine=False)))
+    t_vec, r = _best_of(lambda: solve(three, speeds, method="pk", options=PKOptions(refine=False)))
     t_loop, u_loop = _best_of(lambda: pk_loop(three, speeds), repeat=2)
     print(
         f"3-DOF p-k, 200 speeds: vectorised {1e3 * t_vec:.1f} ms, per-speed loop "

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from aeroflutter.analysis import build_system
 from aeroflutter.cases.loader import parse_case
-from aeroflutter.flutter import KOptions, PKOptions, solve_k, solve_pk
+from aeroflutter.flutter import KOptions, PKOptions, solve
+from aeroflutter.pipeline import build_system
 from aeroflutter.studies.thesis_wings import beam_case_data
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -35,10 +35,10 @@ def main() -> None:
     system = build_system(case)
     t_modes = time.perf_counter() - t0
     t1 = time.perf_counter()
-    r_k = solve_k(system, k, options=KOptions())
+    r_k = solve(system, k, method="k", options=KOptions())
     t_k = time.perf_counter() - t1
     t2 = time.perf_counter()
-    r_pk = solve_pk(system, speeds, options=PKOptions())
+    r_pk = solve(system, speeds, method="pk", options=PKOptions())
     t_pk = time.perf_counter() - t2
     total = time.perf_counter() - t0
     print(
@@ -54,10 +54,10 @@ def main() -> None:
     u_pk_loop = pk_loop(system, speeds)
     t_pk_loop = time.perf_counter() - t4
     t5 = time.perf_counter()
-    solve_k(system, k, options=KOptions(refine=False))
+    solve(system, k, method="k", options=KOptions(refine=False))
     t_k_plain = time.perf_counter() - t5
     t6 = time.perf_counter()
-    solve_pk(system, speeds, options=PKOptions(refine=False))
+    solve(system, speeds, method="pk", options=PKOptions(refine=False))
     t_pk_plain = time.perf_counter() - t6
     print(
         f"  k sweep without root refinement {t_k_plain:.3f} s vs per-k loop {t_k_loop:.3f} s: "
