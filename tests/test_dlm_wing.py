@@ -57,8 +57,7 @@ def test_modal_case_without_planform_is_an_input_error():
 
 
 def _small_dlm_beam():
-    data = beam_case_data("uniform", "euler-bernoulli")
-    data["aero"] = {"model": "dlm", "chordwise_boxes": 2, "spanwise_boxes": 4}
+    data = beam_case_data("uniform", "euler-bernoulli", lattice=(2, 4))
     return parse_case(data)
 
 

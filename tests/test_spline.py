@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from aeroflutter.aero.spline import beam_surface, plate_spline
+from aeroflutter.cases.modal_data import read_modal_data
 from aeroflutter.errors import CaseError
-from aeroflutter.structure.modal_data import read_modal_data
 
 AGARD = (
     Path(__file__).resolve().parents[1] / "src" / "aeroflutter" / "cases" / "builtin" / "agard445"

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from tests.structure.conftest import EI, I_A, L, M, contract_wing
 
+from aeroflutter.pipeline.modes import modes_entries
+from aeroflutter.records.json_record import modes_to_json
 from aeroflutter.structure import (
     Modes,
     fe_modes,
-    modes_to_json,
     select_modes,
     shape_polynomials,
 )
@@ -73,7 +74,7 @@ def test_polynomial_fit_reproduces_shape(modes):
 
 
 def test_json_entries_carry_contract_keys(modes):
-    entries = modes_to_json(select_modes(modes, 2, 2))
+    entries = modes_to_json(modes_entries(select_modes(modes, 2, 2)))
     assert [e["type"] for e in entries] == ["bending", "bending", "torsion", "torsion"]
     for e in entries:
         assert {"frequency", "frequency_hz", "type"} <= set(e)

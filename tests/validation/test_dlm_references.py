@@ -76,8 +76,7 @@ def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(uniform_speed)
     gap lies in what the thesis does not print (mode shapes, spline, aerodynamic grid)."""
     nastran = nastran_pk("uniform")["speed"]
     modes = builtin_toml("thesis_chapter4_modes.toml")["uniform"]["nastran"]
-    data = beam_case_data("uniform", "euler-bernoulli")
-    data["aero"] = {"model": "dlm", "chordwise_boxes": 8, "spanwise_boxes": 24}
+    data = beam_case_data("uniform", "euler-bernoulli", lattice=(8, 24))
     case = parse_case(data)
     frequency = np.array([modes["bending"], modes["torsion"]])
     system = build_system(case, modes=dataclasses.replace(wing_modes(case), frequency=frequency))

@@ -183,7 +183,7 @@ def numbered_mode_labels(types: tuple[str, ...]) -> tuple[str, ...]:
 def _reference_semi_chord(wing: WingProperties, options: StripOptions) -> float:
     if options.reference_semi_chord is not None:
         return float(options.reference_semi_chord)
-    return float(wing.evaluate(np.array([0.75 * wing.semi_span])).semi_chord[0])
+    return wing.reference_semi_chord()
 
 
 def strip_system(

@@ -20,7 +20,7 @@ from pydantic import (
 )
 
 from aeroflutter.errors import MAGNITUDE_LIMIT, CaseError
-from aeroflutter.flutter import KGrid, PKOptions, SpeedGrid, method_names
+from aeroflutter.flutter import KGrid, SpeedGrid, method_names
 
 __all__ = [
     "DEFAULT_K_GRID",
@@ -158,8 +158,9 @@ class SolverSettings:
     speed_grid : SpeedGrid or None
         The case's ``speed`` grid; None: the assembly layer covers the k grid's speeds.
     structural_damping : float or None
-    pk_options : PKOptions
-        ``tolerance`` and ``max_iterations``.
+    tolerance, max_iterations : float, int
+        Iteration settings; a method whose options type has fields of these names gets
+        them (the p-k method's :class:`~aeroflutter.flutter.PKOptions`).
     """
 
     method: str
@@ -167,7 +168,8 @@ class SolverSettings:
     k_grid: KGrid
     speed_grid: SpeedGrid | None
     structural_damping: float | None
-    pk_options: PKOptions
+    tolerance: float
+    max_iterations: int
 
 
 def solver_settings(table: SolverTable) -> SolverSettings:
@@ -182,7 +184,8 @@ def solver_settings(table: SolverTable) -> SolverSettings:
         k_grid=k_grid,
         speed_grid=speed_grid,
         structural_damping=table.structural_damping,
-        pk_options=PKOptions(tolerance=table.tolerance, max_iterations=table.max_iterations),
+        tolerance=table.tolerance,
+        max_iterations=table.max_iterations,
     )
 
 

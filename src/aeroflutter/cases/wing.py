@@ -46,6 +46,7 @@ from aeroflutter.cases.wing_schema import (
 )
 from aeroflutter.errors import CaseError
 from aeroflutter.structure.beam import (
+    REFERENCE_STATION,
     Material,
     RectangularSections,
     SpanwiseDistribution,
@@ -57,7 +58,6 @@ from aeroflutter.structure.solve import StructureOptions
 __all__ = [
     "REFERENCE_STATION",
     "AeroOptions",
-    "Planform",
     "WingCase",
     "parse_wing_case",
     "reference_semi_chord",
@@ -111,20 +111,13 @@ class WingCase:
     reference_semi_chord: float
 
 
-REFERENCE_STATION = 0.75
-"""Fraction of the semi-span whose semi-chord is b_ref when ``[aero] reference_semi_chord``
-is not given (the thesis's strip-theory convention), for strip theory and the doublet
-lattice alike."""
-
-
 def reference_semi_chord(aero: AeroOptions, wing: WingProperties | None) -> float:
     """b_ref: ``[aero] reference_semi_chord``, else the semi-chord at 75 % of the semi-span
     of the wing or, for modal data without one, of the planform."""
     if aero.reference_semi_chord is not None:
         return aero.reference_semi_chord
     if wing is not None:
-        station = np.array([REFERENCE_STATION * wing.semi_span])
-        return float(wing.evaluate(station).semi_chord[0])
+        return wing.reference_semi_chord()
     if aero.planform is not None:
         p = aero.planform
         return 0.5 * (p.root_chord + REFERENCE_STATION * (p.tip_chord - p.root_chord))
@@ -324,6 +317,24 @@ def _aero(a: AeroTable) -> AeroOptions:
     )
 
 
+PLANFORM_SPAN_TOLERANCE = 1e-6
+"""Relative mismatch allowed between ``[aero.planform] semi_span`` and ``[wing] semi_span``."""
+
+
+def _check_planform(aero: AeroOptions, wing: WingProperties | None) -> None:
+    """A planform given beside a beam wing must span the same semi-span: the beam's modes
+    are splined onto it and exist only over the beam."""
+    p = aero.planform
+    if p is None or wing is None:
+        return
+    if abs(p.semi_span - wing.semi_span) > PLANFORM_SPAN_TOLERANCE * wing.semi_span:
+        raise CaseError(
+            "aero.planform.semi_span",
+            f"must equal [wing] semi_span = {wing.semi_span!r} (the beam's modes exist only "
+            f"over the beam), got {p.semi_span!r}",
+        )
+
+
 def parse_wing_case(data: dict[str, Any], *, base_dir: Path) -> WingCase:
     """Validate a wing case document and build the typed :class:`WingCase`.
 
@@ -358,6 +369,7 @@ def parse_wing_case(data: dict[str, Any], *, base_dir: Path) -> WingCase:
         )
     wing = None if doc.wing is None else _wing_properties(doc.wing)
     aero = _aero(doc.aero)
+    _check_planform(aero, wing)
     return WingCase(
         name=doc.name,
         wing=wing,

@@ -56,9 +56,6 @@ _FAMILY_JUMP = 0.3  # relative frequency jump between speeds that marks a change
 _ZERO_DAMPING = 1e-6  # |g| at a refined crossing above which it was a jump, not a zero
 
 
-DEFAULT_OPTIONS = PKOptions()
-
-
 def _settle_static(
     system: GeneralizedSystem,
     u_pairs: NDArray[np.float64],

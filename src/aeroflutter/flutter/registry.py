@@ -148,14 +148,15 @@ def _finish(
     else:
         ratio = aero_to_structure_ratio(system, speed=grid.speed)
     notes = [*outcome.notes, *negligible_aero_note(ratio)]
-    if not any(p.kind == "onset" for p in outcome.flutter_points):
+    points = tuple(sorted(outcome.flutter_points, key=lambda p: p.speed))
+    if not any(p.kind == "onset" for p in points):
         notes.append(f"no flutter onset in the swept range {grid.describe()}")
     for note in notes:
         warnings.warn(note, AeroflutterWarning, stacklevel=3)
     return FlutterResult(
         method=method,
         branches=outcome.branches,
-        flutter_points=outcome.flutter_points,
+        flutter_points=points,
         divergence_speed=divergence_speed(system),
         reference_semi_chord=system.reference_semi_chord,
         warnings=tuple(notes),

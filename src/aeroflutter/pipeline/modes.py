@@ -5,15 +5,21 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+from aeroflutter.cases.modal_data import ModalData, read_modal_data
 from aeroflutter.cases.wing import WingCase
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.pipeline.result import ModeEntry
-from aeroflutter.structure.modal_data import ModalData, read_modal_data
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.solve import ModeSelectionError, compute_modes
 
-__all__ = ["case_mode_entries", "modal_data", "system_mode_entries", "wing_modes"]
+__all__ = [
+    "case_mode_entries",
+    "modal_data",
+    "modes_entries",
+    "system_mode_entries",
+    "wing_modes",
+]
 
 _DOMINANT_SHARE = 0.8  # kinetic-energy share above which a mode takes its DOF's type
 

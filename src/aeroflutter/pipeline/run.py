@@ -4,7 +4,7 @@ registry, solve, and assemble the :class:`~aeroflutter.pipeline.result.Analysis`
 from __future__ import annotations
 
 import warnings
-from dataclasses import replace
+from dataclasses import fields, replace
 from typing import Any
 
 import numpy as np
@@ -14,7 +14,7 @@ from aeroflutter.aero.dlm import ReducedFrequencyRangeError
 from aeroflutter.cases.common import SolverSettings
 from aeroflutter.cases.section import SectionCase
 from aeroflutter.errors import AeroflutterWarning, CaseError
-from aeroflutter.flutter import SOLVERS, KGrid, PKOptions, SolverSpec, SpeedGrid, solve
+from aeroflutter.flutter import SOLVERS, KGrid, SolverSpec, SpeedGrid, solve
 from aeroflutter.flutter.result import FlutterResult
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.pipeline.memory import solver_memory, structure_memory
@@ -24,7 +24,14 @@ from aeroflutter.pipeline.result import Analysis, Reference
 from aeroflutter.pipeline.systems import build_system
 from aeroflutter.resources import check_memory
 
-__all__ = ["DEFAULT_SPEED_COUNT", "default_speeds", "run_case", "solve_system", "sweep_grid"]
+__all__ = [
+    "DEFAULT_SPEED_COUNT",
+    "default_speeds",
+    "run_case",
+    "solve_system",
+    "solver_options",
+    "sweep_grid",
+]
 
 DEFAULT_SPEED_COUNT = 200  # p-k speeds when a case gives none, geometrically spaced
 
@@ -59,10 +66,15 @@ def sweep_grid(
     return settings.speed_grid or default_speeds(system, settings.k_grid)
 
 
-def _options(spec: SolverSpec, settings: SolverSettings) -> Any:
-    if spec.options_type is PKOptions:
-        return settings.pk_options
-    return spec.options_type()
+def solver_options(spec: SolverSpec, settings: SolverSettings) -> Any:
+    """The method's options: its options type with every field that the case's
+    ``[solver]`` table also has (by name) taken from the case, the others at defaults."""
+    given = {
+        f.name: getattr(settings, f.name)
+        for f in fields(spec.options_type)
+        if f.name in SolverSettings.__dataclass_fields__
+    }
+    return spec.options_type(**given)
 
 
 def solve_system(case: Any, system: GeneralizedSystem, method: str | None = None) -> FlutterResult:
@@ -70,7 +82,7 @@ def solve_system(case: Any, system: GeneralizedSystem, method: str | None = None
     spec = _spec(method or case.solver.method)
     grid = sweep_grid(spec, case.solver, system)
     try:
-        return solve(system, grid, method=spec, options=_options(spec, case.solver))
+        return solve(system, grid, method=spec, options=solver_options(spec, case.solver))
     except ReducedFrequencyRangeError as error:
         field = "solver.speed" if isinstance(grid, SpeedGrid) else "solver.reduced_frequency"
         raise CaseError(field, str(error)) from None

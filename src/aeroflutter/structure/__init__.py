@@ -4,7 +4,8 @@ Producers of one :class:`Modes` result: the 12-DOF Euler-Bernoulli and Timoshenk
 elements (element matrices in :mod:`.fe_element`, the assembled clamped model in
 :mod:`.fe_assembly`, both integrating with :mod:`.quadrature`), concentrated masses by
 influence coefficients (:mod:`.lumped`) and the analytic uniform cantilever
-(:mod:`.analytic`). :func:`compute_modes` dispatches on a wing case's ``[structure] method``.
+(:mod:`.analytic`). :func:`compute_modes` takes a wing and its :class:`StructureOptions` and
+dispatches on the method.
 """
 
 from aeroflutter.structure.analytic import uniform_cantilever_modes
@@ -23,7 +24,6 @@ from aeroflutter.structure.fe_element import beam_element_matrices
 from aeroflutter.structure.lumped import influence_coefficients, lumped_mass_modes
 from aeroflutter.structure.modes import (
     Modes,
-    modes_to_json,
     select_modes,
     shape_polynomials,
 )
@@ -51,7 +51,6 @@ __all__ = [
     "fe_modes",
     "influence_coefficients",
     "lumped_mass_modes",
-    "modes_to_json",
     "rectangle_shear_factor",
     "select_modes",
     "shape_polynomials",

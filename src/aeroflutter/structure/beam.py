@@ -230,6 +230,11 @@ class SpanwiseProperties:
             object.__setattr__(self, name, readonly_array(getattr(self, name)))
 
 
+REFERENCE_STATION = 0.75
+"""Fraction of the semi-span whose semi-chord is b_ref when a case gives none, for strip
+theory and the doublet lattice alike."""
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class WingProperties:
     """Spanwise structural description of a straight cantilever wing (clamped at y = 0).
@@ -288,6 +293,12 @@ class WingProperties:
             dists = [getattr(self.sections, f) for f in self.sections.__dataclass_fields__]
             geometric = all(d is None or d.is_constant for d in dists)
         return geometric and self.elastic_axis.is_constant and self.cg_offset.is_constant
+
+    def reference_semi_chord(self) -> float:
+        """The semi-chord at :data:`REFERENCE_STATION` of the semi-span: b_ref of every k
+        when a case gives none (the thesis's strip-theory convention)."""
+        station = np.array([REFERENCE_STATION * self.semi_span])
+        return float(self.evaluate(station).semi_chord[0])
 
     def evaluate(self, y: ArrayLike) -> SpanwiseProperties:
         """Every per-length property at span stations ``y`` (length unit, any 1-D array).

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import IntEnum
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,7 +31,6 @@ __all__ = [
     "ModeFamily",
     "Modes",
     "make_modes",
-    "modes_to_json",
     "select_modes",
     "shape_polynomials",
 ]
@@ -247,29 +245,3 @@ def shape_polynomials(modes: Modes, degree: int = 4) -> FloatArray:
     comp = _dominant_displacement(modes.shapes, modes.energy_share)
     comp = comp / comp[:, -1:]
     return np.polyfit(y_star, comp.T, degree).T
-
-
-def modes_to_json(modes: Modes) -> list[dict[str, Any]]:
-    """Mode entries of the ``--json`` output, in the order of ``modes``.
-
-    Each entry: ``frequency`` (rad/s), ``frequency_hz``, ``type`` (bending, torsion,
-    inplane, axial or coupled), plus ``family`` (the dominant family, also for coupled
-    modes) and ``generalized_mass``.
-    """
-    return [
-        {
-            "frequency": float(w),
-            "frequency_hz": float(f),
-            "type": t,
-            "family": fam,
-            "generalized_mass": float(gm),
-        }
-        for w, f, t, fam, gm in zip(
-            modes.frequency,
-            modes.frequency_hz,
-            modes.mode_type,
-            modes.family,
-            modes.generalized_mass,
-            strict=True,
-        )
-    ]

@@ -11,8 +11,10 @@ from typing import Any
 import numpy as np
 
 from aeroflutter.cases.wing import WingCase, parse_wing_case
+from aeroflutter.pipeline.modes import modes_entries
+from aeroflutter.records.json_record import modes_to_json
 from aeroflutter.records.plot_data import mode_shapes
-from aeroflutter.structure import compute_modes, modes_to_json, shape_polynomials
+from aeroflutter.structure import compute_modes, shape_polynomials
 from aeroflutter.structure.solve import Method
 from aeroflutter.studies.beam_mode_notes import NOTES
 from aeroflutter.studies.data import (
@@ -248,7 +250,7 @@ def compute_beam_modes(spec: BeamModesStudy, progress: Progress = quiet) -> Stud
         plots.append(ModePlot(f"modes_{beam}_beam.png", title, mode_shapes(modes)))
         poly = shape_polynomials(modes.take([0, n]))
         results[beam] = {
-            "modes": modes_to_json(modes),
+            "modes": modes_to_json(modes_entries(modes)),
             "f_w": poly[0].tolist(),
             "f_theta": poly[1].tolist(),
         }

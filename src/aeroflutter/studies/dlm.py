@@ -43,16 +43,13 @@ _BEAMS_TEXT = (
 )
 
 
-def _at_nastran_frequencies(
-    data: dict[str, Any], nastran: dict[str, Any]
-) -> tuple[Analysis, Analysis]:
-    """The uniform beam with our modes, and with our shapes at Nastran's frequencies."""
-    case = parse_case(data)
-    ours = run_case(case, method="pk")
+def _at_nastran_frequencies(ours: Analysis, nastran: dict[str, Any]) -> Analysis:
+    """The solved beam ``ours`` again, with its shapes at Nastran's two frequencies."""
+    case = ours.case
     modes = wing_modes(case)
     shifted = replace(modes, frequency=np.array([nastran["bending"], nastran["torsion"]]))
     system = build_system(case, modes=shifted)
-    return ours, analysis_of(case, system, solve_system(case, system, "pk"))
+    return analysis_of(case, system, solve_system(case, system, "pk"))
 
 
 def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyResult:
@@ -60,13 +57,14 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
     rows: list[Row] = []
     plots = []
     results = []
+    solved: dict[tuple[str, tuple[int, int]], Analysis] = {}
     for beam in spec.beams:
         nastran = nastran_pk(beam)
         for nc, ns in spec.boxes:
             progress(f"  {beam} beam, doublet lattice {nc} x {ns} boxes: p-k")
-            data = beam_case_data(beam, "euler-bernoulli")
-            data["aero"] = {"model": "dlm", "chordwise_boxes": nc, "spanwise_boxes": ns}
+            data = beam_case_data(beam, "euler-bernoulli", lattice=(nc, ns))
             run = run_case(parse_case(data), method="pk")
+            solved[(beam, (nc, ns))] = run
             results.append((f"dlm/{beam}/{nc}x{ns}", analysis_to_json(run)))
             rows += flutter_rows(
                 f"{beam} beam",
@@ -82,9 +80,8 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
         nc, ns = spec.boxes[0]
         progress(f"  uniform beam at Nastran's modal frequencies, {nc} x {ns} boxes: p-k")
         nastran_modes = builtin_toml("thesis_chapter4_modes.toml")["uniform"]["nastran"]
-        data = beam_case_data("uniform", "euler-bernoulli")
-        data["aero"] = {"model": "dlm", "chordwise_boxes": nc, "spanwise_boxes": ns}
-        ours, shifted = _at_nastran_frequencies(data, nastran_modes)
+        ours = solved[("uniform", (nc, ns))]
+        shifted = _at_nastran_frequencies(ours, nastran_modes)
         reference = nastran_pk("uniform")["speed"]
         rows.append(
             Row(

@@ -19,7 +19,12 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-from aeroflutter.studies.references import agard_planform, agard_reference_semi_chord, nastran_pk
+from aeroflutter.studies.references import (
+    agard_planform,
+    agard_reference_semi_chord,
+    builtin_toml,
+    nastran_pk,
+)
 
 __all__ = [
     "ASPECT_RATIOS",
@@ -113,12 +118,23 @@ def nine_wing_case_data(
 
 
 def beam_case_data(
-    beam: str, method: str, *, bending: int = 1, torsion: int = 1, theodorsen: str = "exact"
+    beam: str,
+    method: str,
+    *,
+    bending: int = 1,
+    torsion: int = 1,
+    theodorsen: str = "exact",
+    lattice: tuple[int, int] | None = None,
 ) -> dict[str, Any]:
-    """Case data of chapter 4's ``"uniform"`` or ``"tapered"`` beam with modes by ``method``."""
+    """Case data of chapter 4's ``"uniform"`` or ``"tapered"`` beam with modes by ``method``.
+
+    Strip theory, or with ``lattice = (chordwise, spanwise)`` boxes the doublet lattice on
+    the beam's planform. b_ref is the thesis's Nastran reference semi-chord (its KFREQ
+    columns), as in the built-in ``uniform_beam.toml`` and ``tapered_beam.toml``.
+    """
     dims = CHAPTER4_BEAMS[beam]
     elements = 10 if method == "lumped-mass" else 200  # the thesis's discretisations
-    return _wing(
+    data = _wing(
         f"{beam} beam, {method}",
         3.0,
         dims["root"],
@@ -130,6 +146,11 @@ def beam_case_data(
         torsion,
         theodorsen,
     )
+    b_ref = builtin_toml(f"{beam}_beam.toml")["aero"]["reference_semi_chord"]
+    data["aero"] = {"model": "strip", "reference_semi_chord": b_ref}
+    if lattice is not None:
+        data["aero"].update(model="dlm", chordwise_boxes=lattice[0], spanwise_boxes=lattice[1])
+    return data
 
 
 def agard_case_data(

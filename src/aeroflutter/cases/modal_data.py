@@ -1,4 +1,5 @@
-"""Modal data given at points of the planform (ground vibration test or another FE code).
+"""Reading modal data given at points of the planform (ground vibration test or another
+FE code): an input format, so its errors name the case fields.
 
 The case-file layout (``[structure] method = "modal"``): ``modes_file`` with
 columns ``mode, frequency_hz, generalized_mass`` (``generalized_mass_kg`` is accepted) and
