@@ -94,6 +94,19 @@ def test_a_new_method_is_one_function_and_one_registry_line(monkeypatch, fung_sy
     assert stop.value.code == 0 and "toy" in capsys.readouterr().out
 
 
+def _unsorted_method(system, grid: KGrid, options: KOptions) -> SolverOutcome:
+    points = tuple(FlutterPoint(u, 1.0, 0.1, 0) for u in (300.0, 100.0, 200.0))
+    return SolverOutcome((), points)
+
+
+def test_the_epilogue_sorts_the_crossings_by_speed(monkeypatch, fung_system):
+    """``critical`` is the lowest onset whatever order a method hands its crossings in."""
+    spec = SolverSpec("unsorted", _unsorted_method, KGrid, KOptions, "test")
+    result = solve(fung_system, KGrid.linspace(0.1, 1.0, 10), method=spec)
+    assert [p.speed for p in result.flutter_points] == [100.0, 200.0, 300.0]
+    assert result.critical.speed == 100.0
+
+
 def test_unregistered_method_is_refused_by_the_schema():
     from aeroflutter.errors import CaseError
 
@@ -137,7 +150,9 @@ class _EigenCount:
 def test_eigen_solves_are_counted_honestly(monkeypatch, request, method, grid, system_name):
     """The reported eigen-solves equal the matrices handed to the eigen-solvers, and stay
     below a budget: the grid, plus 60 per refined crossing (Brent) for k and determinant;
-    for p-k, max_iterations batched solves over every (speed, mode) pair."""
+    for p-k, max_iterations batched solves over every (speed, mode) pair. The in-vacuo
+    eigenproblem (``scipy.linalg.eigh``) is the system's, solved when the producer builds
+    it, before any method runs, so it is not wrapped here."""
     system = request.getfixturevalue(system_name)
     if system_name == "flap_system" and method == "pk":
         grid = SpeedGrid.linspace(1.0, 12.0, 71)
