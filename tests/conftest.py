@@ -3,33 +3,28 @@ doublet lattice (solved once per session, read by several tests)."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.structure.section import FlapParameters, TypicalSection
+from aeroflutter.structure.section import TypicalSection
+from aeroflutter.studies.references import builtin_case
 
-FUNG_DENSITY = 0.002378  # slug/ft^3, thesis section 2.8.1
+_FUNG = builtin_case("fung_2dof")  # thesis section 2.8.1 (Fung), ft-slug-s units
+_FLAP = builtin_case("flap_3dof")  # thesis section 2.8.2, dimensionless
+
+FUNG_DENSITY: float = _FUNG.flow.density  # slug/ft^3, the case's [flow] density
 
 
 def fung_section() -> TypicalSection:
-    """Thesis section 2.8.1 (Fung): b = 30 ft, mu = 40, r^2 = 0.6222, w_h^2 = 0.775, w_a^2 = 2.41.
-
-    Units ft, slug, s.
-    """
-    return TypicalSection(30.0, 0.0, 0.0, 0.6222, 40.0, np.sqrt(0.775), np.sqrt(2.41))
+    """Thesis section 2.8.1 (Fung): the ``[section]`` of the built-in ``fung_2dof.toml``
+    (ft, slug, s)."""
+    return _FUNG.section
 
 
 def flap_section() -> TypicalSection:
-    """Thesis section 2.8.2: a = -0.4, x_a = 0.2, c = 0.6, mu = 40, ... w_h/w_b = 0.2108."""
-    flap = FlapParameters(
-        hinge=0.6,
-        flap_cg_offset=0.0125,
-        flap_radius_of_gyration_sq=0.05,
-        flap_mass_fraction=0.2,
-        omega_flap=1.0 / 0.2108,
-    )
-    return TypicalSection(1.0, -0.4, 0.2, 0.25, 40.0, 1.0, 2.0, flap=flap)
+    """Thesis section 2.8.2 (3-DOF airfoil-flap): the ``[section]`` of the built-in
+    ``flap_3dof.toml`` (dimensionless, b = w_h = 1)."""
+    return _FLAP.section
 
 
 @pytest.fixture

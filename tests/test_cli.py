@@ -3,12 +3,20 @@
 from __future__ import annotations
 
 import json
+import tomllib
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 from aeroflutter.cli import main
+from aeroflutter.flutter import SOLVERS
+from aeroflutter.structure import compute_modes
+from aeroflutter.studies.references import builtin_case, builtin_toml, nastran_pk
 
+# Fung's 2-DOF example (thesis section 2.8.1) on coarse grids, with rounded frequencies:
+# the CLI's input, edited by the tests below. Its reference flutter speed is the data file's.
+FUNG_REFERENCE = builtin_toml("references_chapter2.toml")["fung_2dof"]["reference"]  # ft/s
 FUNG = """kind = "section"
 name = "Fung"
 [section]
@@ -36,7 +44,7 @@ def _run(tmp_path: Path, text: str, *args: str, capsys) -> tuple[int, str, str]:
     return code, out, err
 
 
-@pytest.mark.parametrize("method", ["k", "pk", "determinant"])
+@pytest.mark.parametrize("method", sorted(SOLVERS))
 def test_run_json_contract(tmp_path, capsys, method):
     code, out, _ = _run(tmp_path, FUNG, "--json", "--method", method, capsys=capsys)
     assert code == 0
@@ -53,8 +61,10 @@ def test_run_json_contract(tmp_path, capsys, method):
     } <= set(data)
     assert data["method"] == method
     crit = data["critical"]
-    assert abs(crit["speed"] - 162.0) < 0.01 * 162.0
-    assert abs(crit["speed_index_pitch"] - crit["speed"] / (30.0 * 1.552417)) < 1e-9
+    assert abs(crit["speed"] - FUNG_REFERENCE) < 0.01 * FUNG_REFERENCE
+    section = tomllib.loads(FUNG)["section"]
+    b_omega = section["semi_chord"] * section["omega_pitch"]
+    assert abs(crit["speed_index_pitch"] - crit["speed"] / b_omega) < 1e-9
     assert [m["type"] for m in data["modes"]] == ["bending", "torsion"]
 
 
@@ -141,7 +151,8 @@ def test_reproduce_prints_table_and_writes_report(tmp_path, capsys):
     names = {p.name for p in out.iterdir()}
     assert {"report.md", "report.html", "results.json", "fung_2dof_k.png"} <= names
     results = json.loads((out / "results.json").read_text())
-    assert abs(results["fung_2dof/pk"]["critical"]["speed"] - 162.0) < 0.01 * 162.0
+    reference = builtin_case("fung_2dof").reference.flutter_speed
+    assert abs(results["fung_2dof/pk"]["critical"]["speed"] - reference) < 0.01 * reference
 
 
 def test_wing_case_runs_and_modes(tmp_path, capsys):
@@ -153,11 +164,20 @@ def test_wing_case_runs_and_modes(tmp_path, capsys):
     assert main(["modes", str(case), "--json"]) == 0
     modes = json.loads(capsys.readouterr().out)["modes"]
     assert [m["type"] for m in modes] == ["bending", "torsion"]
-    assert abs(modes[0]["frequency"] - 5.742) < 0.003 * 5.742  # docs/thesis-inputs.md
+    # the beam elements' frequencies are the uniform cantilever's of thesis eq. (3.71) ...
+    wing = builtin_case("uniform_beam")
+    analytic = compute_modes(wing.wing, replace(wing.structure, method="analytic"))
+    for printed, exact in zip(modes, analytic.frequency, strict=True):
+        assert abs(printed["frequency"] - exact) < 1e-5 * exact
+    # ... and the thesis's, which the reconstructed inputs reproduce (docs/thesis-inputs.md)
+    thesis = builtin_toml("thesis_chapter4_modes.toml")["uniform"]["reference"]
+    assert abs(modes[0]["frequency"] - thesis["bending"]) < 0.003 * thesis["bending"]
+    assert abs(modes[1]["frequency"] - thesis["torsion"]) < 0.003 * thesis["torsion"]
     out = tmp_path / "out"
     assert main(["run", str(case), "--json", "--method", "pk", "--out", str(out)]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["kind"] == "wing" and data["critical"]["speed"] < 60.2  # below Nastran's DLM
+    below = nastran_pk("uniform")["speed"]  # strip theory comes out below Nastran's DLM
+    assert data["kind"] == "wing" and data["critical"]["speed"] < below
     assert data["critical"]["speed_index_pitch"] is None
     assert (out / "vg_vf.png").exists()
 
@@ -174,9 +194,12 @@ def test_wing_bad_input(tmp_path, capsys):
 
 
 def test_reference_table_goes_into_the_report(tmp_path, capsys):
-    text = FUNG + '\n[reference]\nsource = "Fung 1955"\nflutter_speed = 162.0\n'
+    text = FUNG + f'\n[reference]\nsource = "Fung 1955"\nflutter_speed = {FUNG_REFERENCE!r}\n'
     out = tmp_path / "out"
     code, _, _ = _run(tmp_path, text, "--out", str(out), capsys=capsys)
     assert code == 0
     report = (out / "report.md").read_text()
-    assert "| 162 |" in report and "Fung 1955" in report and "-0.146 %" in report
+    speed = json.loads((out / "results.json").read_text())["critical"]["speed"]
+    difference = 100.0 * (speed - FUNG_REFERENCE) / FUNG_REFERENCE
+    assert f"| {FUNG_REFERENCE:g} |" in report and "Fung 1955" in report
+    assert f"| {difference:+.3f} % |" in report

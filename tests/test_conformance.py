@@ -5,6 +5,11 @@ problem: at a zero-damping crossing, p-k's root is ``p = i omega`` and its equat
 k-method's and the determinant's. So with no viscous damping their flutter speeds must
 agree (tolerance 0.5 %, the issue's; they agree to about 1e-9 once refined). Where they
 should not agree the test says why.
+
+The methods are the registry's (:data:`aeroflutter.flutter.SOLVERS`), each on the grid
+type it declares. The producers are the two sections and every aerodynamic model on every
+modal method (:data:`aeroflutter.structure.METHODS` and modal data), so a new solver, a
+new modal method or a new aerodynamic model is covered without editing this file.
 """
 
 from __future__ import annotations
@@ -12,18 +17,32 @@ from __future__ import annotations
 import tomllib
 import warnings
 from pathlib import Path
+from typing import get_args, get_type_hints
 
 import numpy as np
 import pytest
 
 from aeroflutter.cases.loader import load_case, parse_case
+from aeroflutter.cases.wing import AeroOptions
 from aeroflutter.errors import AeroflutterWarning
-from aeroflutter.flutter import GeneralizedSystem, solve
+from aeroflutter.flutter import SOLVERS, GeneralizedSystem, KGrid, SpeedGrid, solve
 from aeroflutter.pipeline import run_case
+from aeroflutter.structure import METHODS as MODAL_METHODS
+from aeroflutter.structure.solve import Method
+from aeroflutter.studies.thesis_wings import beam_case_data
 
 BUILTIN = Path(__file__).resolve().parents[1] / "src" / "aeroflutter" / "cases" / "builtin"
 AGREEMENT = 0.005  # relative, in flutter speed
-METHODS = ("k", "pk", "determinant")
+AERO_MODELS = get_args(get_type_hints(AeroOptions)["model"])  # "strip", "dlm"
+STRUCTURE_METHODS = get_args(Method)  # the computed modal methods and "modal" (data files)
+
+# Coarse producers, so that the whole matrix adds a few seconds: beam elements (FE
+# elements, the thesis's 10 lumped-mass segments, analytic sampling intervals), lattice
+# boxes (chordwise, spanwise) and sweep points. Agreement between the methods does not
+# need converged modes, only the same system.
+COARSE_ELEMENTS = 10
+COARSE_BOXES = (4, 8)
+COARSE_SWEEP = {"k": 150, "speed": 60}
 
 
 def _runnable_builtins() -> list[str]:
@@ -34,58 +53,81 @@ def _runnable_builtins() -> list[str]:
     return names
 
 
-def _dlm_beam_case():
-    """The thesis's tapered beam (beam modes) on the doublet lattice instead of strips."""
-    path = BUILTIN / "tapered_beam.toml"
-    data = tomllib.loads(path.read_text(encoding="utf-8"))
-    data["aero"] = {"model": "dlm", "chordwise_boxes": 6, "spanwise_boxes": 12}
-    data["name"] = "tapered beam, doublet lattice"
-    return parse_case(data, base_dir=path.parent)
+def _coarse_beam_case(aero: str, method: str):
+    """A chapter-4 beam with modes by ``method`` and aerodynamics by ``aero``, coarse.
+
+    The double-tapered beam (non-uniform properties), except for the analytic modes of
+    thesis eq. (3.71), which exist for a uniform wing only: the uniform beam.
+    """
+    data = beam_case_data("uniform" if method == "analytic" else "tapered", method)
+    data["name"] = f"{data['name']}, {aero}"
+    data["structure"]["elements"] = COARSE_ELEMENTS
+    data["solver"]["reduced_frequency"]["count"] = COARSE_SWEEP["k"]
+    data["solver"]["speed"]["count"] = COARSE_SWEEP["speed"]
+    if aero != "strip":
+        data["aero"] = {
+            "model": aero,
+            "chordwise_boxes": COARSE_BOXES[0],
+            "spanwise_boxes": COARSE_BOXES[1],
+        }
+    return parse_case(data)
 
 
 CASES = {name: (lambda n=name: load_case(BUILTIN / f"{n}.toml")) for name in _runnable_builtins()}
-CASES["dlm_beam_wing"] = _dlm_beam_case
+for _aero in AERO_MODELS:
+    for _method in MODAL_METHODS:
+        CASES[f"{_aero}_on_{_method}"] = lambda a=_aero, m=_method: _coarse_beam_case(a, m)
+
+
+def _producer(case) -> str:
+    if hasattr(case, "section"):
+        return "3-DOF section" if case.section.flap else "2-DOF section"
+    return f"{case.aero.model} on {case.structure.method}"
 
 
 def test_every_producer_is_covered():
-    """2-DOF and 3-DOF sections, strip, doublet-lattice beam and modal-data wings."""
-    kinds = set()
-    for make in CASES.values():
-        case = make()
-        if hasattr(case, "section"):
-            kinds.add("3-DOF section" if case.section.flap else "2-DOF section")
-        elif case.structure.method == "modal":
-            kinds.add("modal-data wing")
-        else:
-            kinds.add(f"{case.aero.model} beam wing")
-    assert kinds == {
-        "2-DOF section",
-        "3-DOF section",
-        "strip beam wing",
-        "dlm beam wing",
-        "modal-data wing",
+    """2-DOF and 3-DOF sections, and every aerodynamic model on every modal method.
+
+    Strip theory needs the ``[wing]`` beam's sections, which modal data do not have, so
+    modal data (the AGARD 445.6 wing) go on the doublet lattice only.
+    """
+    expected = {"2-DOF section", "3-DOF section"} | {
+        f"{aero} on {method}"
+        for aero in AERO_MODELS
+        for method in STRUCTURE_METHODS
+        if (aero, method) != ("strip", "modal")
     }
+    assert set(MODAL_METHODS) < set(STRUCTURE_METHODS)
+    assert {_producer(make()) for make in CASES.values()} == expected
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_three_solvers_agree(name):
+def test_every_solver_agrees(name):
     case = CASES[name]()
     speeds = {}
-    for method in METHODS:
+    for method, spec in SOLVERS.items():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", AeroflutterWarning)
             result = run_case(case, method=method).result
+        assert result.method == method and isinstance(result.grid, spec.grid_type)
         assert result.critical is not None, f"{name}: {method} found no flutter"
         speeds[method] = result.critical.speed
-    reference = speeds["pk"]
-    for speed in speeds.values():
-        assert abs(speed - reference) <= AGREEMENT * reference, (name, speeds)
+    assert max(speeds.values()) - min(speeds.values()) <= AGREEMENT * min(speeds.values()), (
+        name,
+        speeds,
+    )
 
 
-def test_viscous_damping_is_for_pk_only(fung_system):
-    """The k and determinant methods divide out the harmonic motion with artificial
-    structural damping; a viscous B term has no place there, so they refuse it, while
-    p-k solves it (and B > 0 raises the flutter speed)."""
+def _grid(spec, k: tuple[float, float, int], speed: tuple[float, float, int]):
+    """The method's own grid type over the k range or the speed range."""
+    return spec.grid_type.linspace(*(k if spec.grid_type is KGrid else speed))
+
+
+def test_viscous_damping_only_where_the_motion_is_not_harmonic(fung_system):
+    """The methods that sweep the reduced frequency (k and determinant) divide out the
+    harmonic motion with artificial structural damping; a viscous B term has no place
+    there, so they refuse it, while those that sweep the speed (p-k) solve it, and B > 0
+    raises the flutter speed."""
     damped = GeneralizedSystem(
         mass=fung_system.mass,
         damping=0.02 * np.sqrt(fung_system.mass * fung_system.stiffness),
@@ -95,14 +137,17 @@ def test_viscous_damping_is_for_pk_only(fung_system):
         density=fung_system.density,
         dof_labels=fung_system.dof_labels,
     )
-    for method in ("k", "determinant"):
-        with pytest.raises(ValueError, match="viscous damping"):
-            solve(damped, np.linspace(0.05, 1.0, 100), method=method)
-    speeds = np.linspace(50.0, 400.0, 141)
-    free = solve(fung_system, speeds, method="pk").critical
-    viscous = solve(damped, speeds, method="pk").critical
-    assert free is not None and viscous is not None
-    assert viscous.speed > free.speed
+    assert {spec.grid_type for spec in SOLVERS.values()} == {KGrid, SpeedGrid}
+    for spec in SOLVERS.values():
+        grid = _grid(spec, (0.05, 1.0, 100), (50.0, 400.0, 141))
+        if spec.grid_type is KGrid:
+            with pytest.raises(ValueError, match="viscous damping"):
+                solve(damped, grid, method=spec)
+            continue
+        free = solve(fung_system, grid, method=spec).critical
+        viscous = solve(damped, grid, method=spec).critical
+        assert free is not None and viscous is not None, spec.name
+        assert viscous.speed > free.speed, spec.name
 
 
 def test_negative_structural_damping_is_refused(fung_system):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib.util
 from pathlib import Path
 
+from aeroflutter.flutter import SOLVERS
 from aeroflutter.studies.references import builtin_toml, nastran_pk
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "docs" / "examples"
@@ -20,7 +21,7 @@ def _load(name: str):
 
 def test_ex01_fung_section():
     speeds = _load("ex01_fung_section").flutter_speeds()
-    assert set(speeds) == {"k", "determinant", "pk"}
+    assert set(speeds) == set(SOLVERS)  # every registered method
     fung = builtin_toml("references_chapter2.toml")["fung_2dof"]["reference"]  # 162 ft/s
     assert all(abs(u - fung) <= SPEED_TOL * fung for u in speeds.values())
 

@@ -35,6 +35,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aeroflutter.cli import main
+from aeroflutter.flutter import SOLVERS
+from aeroflutter.studies.references import agard_planform
 
 EXAMPLES = int(os.environ.get("AEROFLUTTER_FUZZ_EXAMPLES", "300"))
 FUZZ_MEMORY_LIMIT = "1G"  # cases estimated above this are refused (exit 2) in milliseconds
@@ -100,7 +102,7 @@ def _grid(lo: float, hi: float, count_hi: int) -> st.SearchStrategy[dict[str, An
 
 def _solver(speed_scale: float) -> st.SearchStrategy[dict[str, Any]]:
     return st.fixed_dictionaries(
-        {"method": st.sampled_from(["k", "pk", "determinant"])},
+        {"method": st.sampled_from(sorted(SOLVERS))},
         optional={
             "theodorsen": st.sampled_from(["exact", "jones", "one-pole"]),
             "reduced_frequency": _grid(0.005, 0.5, 120),
@@ -275,15 +277,7 @@ def _wing_case() -> st.SearchStrategy[dict[str, Any]]:
                     "model": st.just("dlm"),
                     "chordwise_boxes": st.integers(1, 6),
                     "spanwise_boxes": st.integers(1, 8),
-                    "planform": st.just(
-                        {
-                            "root_chord": 0.557784,
-                            "tip_chord": 0.368198,
-                            "semi_span": 0.762,
-                            "root_leading_edge_x": 0.0,
-                            "tip_leading_edge_x": 0.809396,
-                        }
-                    ),
+                    "planform": st.just(agard_planform()),  # of the AGARD shapes' grid
                 },
                 optional={"reference_semi_chord": _positive(0.1, 0.5)},
             ),
@@ -376,7 +370,7 @@ def fuzz_inputs(draw: st.DrawFn) -> dict[str, Any]:
     command = "modes" if wing and draw(st.integers(0, 4)) == 0 else "run"
     args: list[str] = []
     if command == "run":
-        method = draw(st.sampled_from([None, None, "k", "pk", "determinant"]))
+        method = draw(st.sampled_from([None, None, *sorted(SOLVERS)]))
         if method:
             args += ["--method", method]
     if draw(st.booleans()):

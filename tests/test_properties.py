@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from aeroflutter.aero.section_model import typical_section_system
 from aeroflutter.cases.common import FlowTable, GridTable, SolverTable, solver_settings
 from aeroflutter.cases.section import SectionCase
-from aeroflutter.flutter import solve
+from aeroflutter.flutter import SOLVERS, solve
 from aeroflutter.pipeline import run_case
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.structure.section import TypicalSection
@@ -78,7 +78,7 @@ def test_k_and_pk_agree(section):
 
 
 @SETTINGS
-@given(sections(), st.sampled_from(["k", "pk", "determinant"]))
+@given(sections(), st.sampled_from(sorted(SOLVERS)))
 def test_output_is_finite_json(section, method):
     solver = SolverTable(method=method, reduced_frequency=GridTable(min=0.02, max=3.0, count=300))
     case = SectionCase("random", section, FlowTable(), solver_settings(solver))

@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
+import csv
+import io
+import json
+import math
 import pickle
-from dataclasses import fields
+import tomllib
+from dataclasses import fields, is_dataclass
+from pathlib import Path
 
+import numpy as np
 import pytest
 
+import aeroflutter
 from aeroflutter.flutter.registry import method_names
 from aeroflutter.studies.chapter2 import SectionStudy
 from aeroflutter.studies.data import StudyResult, fill
@@ -20,6 +28,8 @@ from aeroflutter.studies.references import (
     nastran_pk,
 )
 from aeroflutter.studies.thesis_wings import CHAPTER4_BEAMS, NASTRAN_PK
+
+RAW_BUILTIN = Path(aeroflutter.__file__).resolve().parent / "cases" / "builtin"
 
 
 def test_plan_loads_and_names_only_existing_cases():
@@ -48,14 +58,58 @@ def test_plan_rejects_unknown_keys(monkeypatch):
         plan.load_plan()
 
 
-def test_references_come_from_the_data_files():
-    nastran = builtin_toml("thesis_chapter4_nastran.toml")
+def _raw(name: str) -> str:
+    """The text of a built-in data file, read by path (not through the loader)."""
+    return (RAW_BUILTIN / name).read_text(encoding="utf-8")
+
+
+def test_nastran_references_are_the_files_and_its_tables_zero_crossing():
+    raw = tomllib.loads(_raw("thesis_chapter4_nastran.toml"))
     for beam in CHAPTER4_BEAMS:
-        assert nastran_pk(beam) == nastran[beam]["flutter"] == NASTRAN_PK[beam]
-    assert nastran_pk("tapered") == {"speed": 53.7, "frequency_hz": 6.0}
+        stated = raw[beam]["flutter"]  # the flutter point the thesis states for the table
+        assert nastran_pk(beam) == NASTRAN_PK[beam] == stated
+        # ... is the table's zero-damping crossing, interpolated, to the thesis's 0.1
+        u, g, f = (np.array(raw[beam][key]) for key in ("velocity", "damping", "frequency_hz"))
+        i = np.flatnonzero((g[:-1] < 0.0) & (g[1:] >= 0.0))[0]
+        t = -g[i] / (g[i + 1] - g[i])
+        assert abs(u[i] + t * (u[i + 1] - u[i]) - stated["speed"]) <= 0.05
+        assert abs(f[i] + t * (f[i + 1] - f[i]) - stated["frequency_hz"]) <= 0.05
+
+
+def test_agard_planform_is_the_file_and_its_sweep():
+    grid = json.loads(_raw("agard445/planform.json"))["grid_implied"]
     planform = agard_planform()
-    assert planform["semi_span"] == 0.762 and planform["tip_leading_edge_x"] == 0.809396
-    assert builtin_csv("agard445/flutter_experiment.csv")["mach"][0] == 0.499
+    assert planform == {
+        "root_chord": grid["root_chord_m"],
+        "tip_chord": grid["tip_chord_m"],
+        "semi_span": grid["semispan_m"],
+        "root_leading_edge_x": grid["root_leading_edge_x_m"],
+        "tip_leading_edge_x": grid["tip_leading_edge_x_m"],
+    }
+    # AGARD 445.6: 45 deg quarter-chord sweep, and the grid's leading-edge sweep
+    quarter = [
+        planform[f"{e}_leading_edge_x"] + planform[f"{e}_chord"] / 4 for e in ("root", "tip")
+    ]
+    sweep = np.degrees(np.arctan2(quarter[1] - quarter[0], planform["semi_span"]))
+    assert abs(sweep - grid["quarter_chord_sweep_deg"]) < 0.01
+    le = np.degrees(np.arctan2(planform["tip_leading_edge_x"], planform["semi_span"]))
+    assert abs(le - grid["leading_edge_sweep_deg"]) < 0.005
+
+
+def test_agard_experiment_is_the_file_column_by_column():
+    table = builtin_csv("agard445/flutter_experiment.csv")
+    rows = list(csv.DictReader(io.StringIO(_raw("agard445/flutter_experiment.csv"))))
+    assert table.shape == (len(rows),) and set(table.dtype.names) == set(rows[0])
+    for name in table.dtype.names:
+        assert table[name].tolist() == [float(row[name]) for row in rows], name
+    # the columns are what their names say: SI from the sources' ft/s and slug/ft^3
+    assert np.allclose(table["flutter_speed_m_s"], 0.3048 * table["flutter_speed_ft_s"], rtol=2e-4)
+    assert np.allclose(table["density_kg_m3"], 515.379 * table["density_slug_ft3"], rtol=1e-3)
+    hz = table["flutter_frequency_rad_s"] / (2 * np.pi)
+    assert np.allclose(table["flutter_frequency_hz"], hz, atol=0.006)
+
+
+def test_unknown_builtin_file():
     with pytest.raises(FileNotFoundError):
         builtin_path("no_such_file.toml")
 
@@ -66,20 +120,37 @@ def test_fill_formats_missing_values_and_magnitudes():
     )
 
 
-def _equal(a, b):
-    """Field-wise equality that takes NaN equal to NaN (pickled floats are new objects)."""
-    return pickle.dumps(a) == pickle.dumps(b)
+def _assert_same(copy, original, where="result"):
+    """``copy`` holds the values of ``original``, field by field, down to the floats (NaN
+    equal to NaN), and every dataclass on the way is a frozen one."""
+    assert type(copy) is type(original), where
+    if is_dataclass(original):
+        assert type(original).__dataclass_params__.frozen, f"{where}: not frozen"
+        for f in fields(original):
+            _assert_same(getattr(copy, f.name), getattr(original, f.name), f"{where}.{f.name}")
+    elif isinstance(original, tuple | list):
+        assert len(copy) == len(original), where
+        for i, (c, o) in enumerate(zip(copy, original, strict=True)):
+            _assert_same(c, o, f"{where}[{i}]")
+    elif isinstance(original, dict):
+        assert copy.keys() == original.keys(), where
+        for key in original:
+            _assert_same(copy[key], original[key], f"{where}[{key!r}]")
+    elif isinstance(original, float):
+        assert copy == original or (math.isnan(copy) and math.isnan(original)), where
+    else:
+        assert isinstance(original, str | int | bool | type(None)), f"{where}: {type(original)}"
+        assert copy == original, where
 
 
 @pytest.mark.parametrize("name", ["theodorsen", "section"])
 def test_study_compute_returns_picklable_frozen_data(name):
     spec = next(s for s in load_plan().studies if type(s) is STUDIES[name][0])
     result = run_study(spec)
-    assert isinstance(result, StudyResult)
+    assert isinstance(result, StudyResult) and result.sections
     copy = pickle.loads(pickle.dumps(result))
-    assert _equal(copy, result)
-    for f in fields(result.sections[0]):
-        assert _equal(getattr(copy.sections[0], f.name), getattr(result.sections[0], f.name))
+    assert copy is not result
+    _assert_same(copy, result)
     with pytest.raises(AttributeError):
         result.sections[0].heading = "x"  # frozen
     for section in result.sections:

@@ -28,6 +28,10 @@ JONES_PEAK_ERROR = 0.0234
 JONES_PEAK_K = 0.56
 JONES_MAGNITUDE_TOL = 0.021
 ALGEBRA_TOL = 1e-12  # identities that hold to round-off
+# The thesis's one-pole approximation, eq. (3.61): C(k) ~ 1 - A ik / (ik + B). Its
+# coefficients are the equation's (no data file holds them); the limits follow from the
+# formula: C(0) = 1 and C(k -> inf) = 1 - A (the thesis's 0.5456, not Theodorsen's 1/2).
+ONE_POLE_A, ONE_POLE_B = 0.4544, 0.1902
 
 _TABLE = builtin_toml("references_chapter2.toml")["theodorsen_table"]
 BAH_TABLE = list(zip(_TABLE["k"], _TABLE["F"], _TABLE["G"], strict=True))  # k, F, G
@@ -46,7 +50,15 @@ def test_limits():
     assert abs(c[1] - 1.0) < 1e-4
     assert abs(c[2] - 0.5) < 1e-4
     assert abs(theodorsen_jones(1e9) - 0.5) < 1e-6
-    assert abs(theodorsen_one_pole(1e9) - 0.5456) < 1e-6  # thesis eq. (3.61) limit
+    assert abs(theodorsen_one_pole(0.0) - 1.0) < ALGEBRA_TOL
+    assert abs(theodorsen_one_pole(1e9) - (1.0 - ONE_POLE_A)) < 1e-6  # eq. (3.61), k -> inf
+
+
+def test_one_pole_is_thesis_eq_3_61():
+    k = np.geomspace(1e-3, 1e3, 200)
+    s = 1j * k
+    formula = 1.0 - ONE_POLE_A * s / (s + ONE_POLE_B)
+    assert np.abs(theodorsen_one_pole(k) - formula).max() < ALGEBRA_TOL
 
 
 def test_jones_error_against_exact():

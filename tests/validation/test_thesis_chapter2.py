@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from tests.conftest import FUNG_DENSITY, flap_section, fung_section
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.flutter import SOLVERS, solve
+from aeroflutter.flutter import SOLVERS, KGrid, solve
 from aeroflutter.flutter.divergence import divergence_speed
 from aeroflutter.structure.section import TypicalSection
 from aeroflutter.studies.references import builtin_toml
@@ -26,11 +27,12 @@ DIVERGENCE_TOL = 0.005  # issue 2: divergence within 0.5 % of the closed form
 THESIS_TOL = 0.002  # the thesis's own values, read from plots / a k grid (see report)
 
 K_GRID = np.linspace(0.01, 2.0, 2000)
-GRIDS = {"k": K_GRID, "determinant": K_GRID}
 
 
 def _grid(method, speeds):
-    return GRIDS.get(method, speeds)
+    """The method's grid by the type it sweeps (:attr:`SolverSpec.grid_type`)."""
+    spec = SOLVERS[method]
+    return spec.grid_type(K_GRID if spec.grid_type is KGrid else speeds)
 
 
 @pytest.mark.parametrize("method", sorted(SOLVERS))
@@ -50,10 +52,11 @@ def test_fung_methods_agree(fung_system):
     assert (max(speeds) - min(speeds)) / min(speeds) < AGREEMENT_TOL
 
 
-@pytest.mark.parametrize("method", ["k", "pk", "determinant"])
+@pytest.mark.parametrize("method", sorted(SOLVERS))
 def test_three_dof_speed_index(flap_system, method):
     r = solve(flap_system, _grid(method, np.linspace(1.0, 12.0, 200)), method=method)
-    index = r.critical.speed / (1.0 * 1.0)  # U / (b w_h) with b = w_h = 1
+    section = flap_section()
+    index = r.critical.speed / (section.semi_chord * section.omega_plunge)  # U / (b w_h)
     published, thesis = FLAP["reference"], FLAP["thesis_k"]
     assert abs(index - published) <= REFERENCE_TOL * published
     assert abs(index - thesis) <= THESIS_TOL * thesis
@@ -76,8 +79,6 @@ def test_no_divergence_when_axis_ahead_of_quarter_chord():
 @pytest.mark.parametrize("variant", ["jones", "one-pole"])
 def test_approximate_theodorsen_close_to_exact(variant):
     """Jones' C(k) stays within 1 % of the exact flutter speed; the one-pole form within 3 %."""
-    from tests.conftest import FUNG_DENSITY, fung_section
-
     exact = solve(typical_section_system(fung_section(), density=FUNG_DENSITY), K_GRID).critical
     approx = solve(
         typical_section_system(fung_section(), density=FUNG_DENSITY, theodorsen=variant), K_GRID
@@ -90,14 +91,12 @@ def test_structural_damping_same_neutral_point_in_every_method():
     """With g = 0.03 all methods solve (-w^2 M + (1 + ig) K - q Q) q = 0 at p = i w."""
     from dataclasses import replace
 
-    from tests.conftest import FUNG_DENSITY, fung_section
-
     damped = replace(fung_section(), structural_damping=0.03)
     system = typical_section_system(damped, density=FUNG_DENSITY)
     speeds = [
         solve(system, _grid(m, np.linspace(50.0, 400.0, 200)), method=m).critical.speed
-        for m in ("k", "determinant", "pk")
+        for m in SOLVERS
     ]
     assert (max(speeds) - min(speeds)) / min(speeds) < 1e-6
     undamped = solve(typical_section_system(fung_section(), density=FUNG_DENSITY), K_GRID)
-    assert speeds[0] > undamped.critical.speed  # structural damping delays flutter
+    assert min(speeds) > undamped.critical.speed  # structural damping delays flutter
