@@ -44,8 +44,7 @@ def beam_on_lattice(beam: str, boxes: tuple[int, int]):
     from aeroflutter.pipeline import run_case
     from aeroflutter.studies.thesis_wings import beam_case_data
 
-    data = beam_case_data(beam, "euler-bernoulli")
-    data["aero"] = {"model": "dlm", "chordwise_boxes": boxes[0], "spanwise_boxes": boxes[1]}
+    data = beam_case_data(beam, "euler-bernoulli", lattice=boxes)
     return run_case(parse_case(data), method="pk").result.critical
 
 

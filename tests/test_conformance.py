@@ -59,17 +59,12 @@ def _coarse_beam_case(aero: str, method: str):
     The double-tapered beam (non-uniform properties), except for the analytic modes of
     thesis eq. (3.71), which exist for a uniform wing only: the uniform beam.
     """
-    data = beam_case_data("uniform" if method == "analytic" else "tapered", method)
+    beam = "uniform" if method == "analytic" else "tapered"
+    data = beam_case_data(beam, method, lattice=None if aero == "strip" else COARSE_BOXES)
     data["name"] = f"{data['name']}, {aero}"
     data["structure"]["elements"] = COARSE_ELEMENTS
     data["solver"]["reduced_frequency"]["count"] = COARSE_SWEEP["k"]
     data["solver"]["speed"]["count"] = COARSE_SWEEP["speed"]
-    if aero != "strip":
-        data["aero"] = {
-            "model": aero,
-            "chordwise_boxes": COARSE_BOXES[0],
-            "spanwise_boxes": COARSE_BOXES[1],
-        }
     return parse_case(data)
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from aeroflutter.aero.section_model import typical_section_system
-from aeroflutter.flutter import solve
+from aeroflutter.flutter import SOLVERS, KGrid, SpeedGrid, solve
 from aeroflutter.structure.section import TypicalSection
 
 SECTION = TypicalSection(
@@ -27,12 +27,17 @@ SECTION = TypicalSection(
 )
 
 
+GRIDS = {KGrid: KGrid.linspace(0.01, 2.0, 2000), SpeedGrid: SpeedGrid.linspace(50.0, 400.0, 200)}
+"""The sweep of each grid type: reduced frequencies for k and determinant, speeds for p-k."""
+
+
 def flutter_speeds() -> dict[str, float]:
-    """Critical flutter speed (ft/s) by each method."""
+    """Critical flutter speed (ft/s) by each registered method."""
     system = typical_section_system(SECTION, density=0.002378)
-    k = np.linspace(0.01, 2.0, 2000)
-    grids = {"k": k, "determinant": k, "pk": np.linspace(50.0, 400.0, 200)}
-    return {m: solve(system, grid, method=m).critical.speed for m, grid in grids.items()}
+    return {
+        name: solve(system, GRIDS[spec.grid_type], method=name).critical.speed
+        for name, spec in SOLVERS.items()
+    }
 
 
 if __name__ == "__main__":

@@ -11,8 +11,8 @@ Run: ``python docs/examples/ex02_tapered_wing.py``.
 
 from __future__ import annotations
 
-from aeroflutter.pipeline import run_case
 from aeroflutter.cases.loader import parse_case
+from aeroflutter.pipeline import run_case
 from aeroflutter.studies.thesis_wings import beam_case_data
 
 
