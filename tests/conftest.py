@@ -42,9 +42,9 @@ def beam_on_lattice(beam: str, boxes: tuple[int, int]):
     lattice of ``boxes`` (chordwise, spanwise)."""
     from aeroflutter.cases.loader import parse_case
     from aeroflutter.pipeline import run_case
-    from aeroflutter.studies.thesis_wings import beam_case_data
+    from aeroflutter.studies.thesis_wings import beam_case_data, with_lattice
 
-    data = beam_case_data(beam, "euler-bernoulli", lattice=boxes)
+    data = with_lattice(beam_case_data(beam, "euler-bernoulli"), boxes)
     return run_case(parse_case(data), method="pk").result.critical
 
 

@@ -29,7 +29,7 @@ from aeroflutter.flutter import SOLVERS, GeneralizedSystem, KGrid, SpeedGrid, so
 from aeroflutter.pipeline import run_case
 from aeroflutter.structure import METHODS as MODAL_METHODS
 from aeroflutter.structure.solve import Method
-from aeroflutter.studies.thesis_wings import beam_case_data
+from aeroflutter.studies.thesis_wings import beam_case_data, with_lattice
 
 BUILTIN = Path(__file__).resolve().parents[1] / "src" / "aeroflutter" / "cases" / "builtin"
 AGREEMENT = 0.005  # relative, in flutter speed
@@ -60,7 +60,9 @@ def _coarse_beam_case(aero: str, method: str):
     thesis eq. (3.71), which exist for a uniform wing only: the uniform beam.
     """
     beam = "uniform" if method == "analytic" else "tapered"
-    data = beam_case_data(beam, method, lattice=None if aero == "strip" else COARSE_BOXES)
+    data = beam_case_data(beam, method)
+    if aero != "strip":
+        data = with_lattice(data, COARSE_BOXES)
     data["name"] = f"{data['name']}, {aero}"
     data["structure"]["elements"] = COARSE_ELEMENTS
     data["solver"]["reduced_frequency"]["count"] = COARSE_SWEEP["k"]

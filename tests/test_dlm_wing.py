@@ -22,7 +22,7 @@ from aeroflutter.cases.loader import parse_case
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter import solve
 from aeroflutter.pipeline import build_system, run_case
-from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
+from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
 
 AGARD = str(resources.files("aeroflutter.cases").joinpath("builtin", "agard445"))
 K_PK_TOL = 1e-6  # k and p-k solve the same neutral point
@@ -57,7 +57,7 @@ def test_modal_case_without_planform_is_an_input_error():
 
 
 def _small_dlm_beam():
-    data = beam_case_data("uniform", "euler-bernoulli", lattice=(2, 4))
+    data = with_lattice(beam_case_data("uniform", "euler-bernoulli"), (2, 4))
     return parse_case(data)
 
 

@@ -14,7 +14,7 @@ from aeroflutter.flutter import SOLVERS, DeterminantOptions, KOptions, PKOptions
 from aeroflutter.pipeline import build_system, solve_system, wing_modes
 from aeroflutter.pipeline.run import solver_options
 from aeroflutter.studies.references import builtin_case, builtin_toml
-from aeroflutter.studies.thesis_wings import beam_case_data
+from aeroflutter.studies.thesis_wings import beam_case_data, with_lattice
 
 
 def test_case_iteration_settings_reach_the_options_that_have_them():
@@ -40,7 +40,7 @@ def test_given_modes_replace_the_computed_ones():
 
 
 def test_a_planform_beside_a_beam_must_span_it():
-    data = beam_case_data("tapered", "euler-bernoulli", lattice=(4, 8))
+    data = with_lattice(beam_case_data("tapered", "euler-bernoulli"), (4, 8))
     data["aero"]["planform"] = {"root_chord": 1.0, "tip_chord": 0.5, "semi_span": 6.0}
     with pytest.raises(CaseError) as info:
         parse_case(data)
@@ -52,7 +52,7 @@ def test_one_b_ref_whatever_the_aerodynamic_model():
     """Strip theory and the doublet lattice refer k to the same b_ref: the semi-chord at
     75 % of the semi-span when a case gives none (0.3125 m on the tapered beam)."""
     strip = beam_case_data("tapered", "euler-bernoulli")
-    lattice = beam_case_data("tapered", "euler-bernoulli", lattice=(4, 8))
+    lattice = with_lattice(beam_case_data("tapered", "euler-bernoulli"), (4, 8))
     for data in (strip, lattice):
         del data["aero"]["reference_semi_chord"]
     b_strip = parse_case(strip).reference_semi_chord

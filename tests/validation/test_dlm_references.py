@@ -22,7 +22,7 @@ import pytest
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import build_system, run_case, solve_system, wing_modes
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
-from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
+from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
 
 # Linear potential flow on Yates' calculated modes: a few per cent is the accuracy that
 # doublet-lattice analyses of this wing reach below the transonic dip.
@@ -76,7 +76,7 @@ def test_nastran_modal_frequencies_do_not_explain_the_uniform_gap(uniform_speed)
     gap lies in what the thesis does not print (mode shapes, spline, aerodynamic grid)."""
     nastran = nastran_pk("uniform")["speed"]
     modes = builtin_toml("thesis_chapter4_modes.toml")["uniform"]["nastran"]
-    data = beam_case_data("uniform", "euler-bernoulli", lattice=(8, 24))
+    data = with_lattice(beam_case_data("uniform", "euler-bernoulli"), (8, 24))
     case = parse_case(data)
     frequency = np.array([modes["bending"], modes["torsion"]])
     system = build_system(case, modes=dataclasses.replace(wing_modes(case), frequency=frequency))

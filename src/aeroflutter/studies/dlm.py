@@ -15,7 +15,7 @@ from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.studies.data import Progress, Row, Section, StudyResult, Value, quiet
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
 from aeroflutter.studies.solved import critical_speed, flutter_rows, vg_plot
-from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data
+from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
 
 __all__ = ["AgardStudy", "BeamDlmStudy", "compute_agard", "compute_beam_dlm"]
 
@@ -62,7 +62,7 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
         nastran = nastran_pk(beam)
         for nc, ns in spec.boxes:
             progress(f"  {beam} beam, doublet lattice {nc} x {ns} boxes: p-k")
-            data = beam_case_data(beam, "euler-bernoulli", lattice=(nc, ns))
+            data = with_lattice(beam_case_data(beam, "euler-bernoulli"), (nc, ns))
             run = run_case(parse_case(data), method="pk")
             solved[(beam, (nc, ns))] = run
             results.append((f"dlm/{beam}/{nc}x{ns}", analysis_to_json(run)))

@@ -34,6 +34,7 @@ __all__ = [
     "agard_case_data",
     "beam_case_data",
     "nine_wing_case_data",
+    "with_lattice",
 ]
 
 ASPECT_RATIOS = (4.0, 6.0, 8.0)
@@ -118,19 +119,13 @@ def nine_wing_case_data(
 
 
 def beam_case_data(
-    beam: str,
-    method: str,
-    *,
-    bending: int = 1,
-    torsion: int = 1,
-    theodorsen: str = "exact",
-    lattice: tuple[int, int] | None = None,
+    beam: str, method: str, *, bending: int = 1, torsion: int = 1, theodorsen: str = "exact"
 ) -> dict[str, Any]:
-    """Case data of chapter 4's ``"uniform"`` or ``"tapered"`` beam with modes by ``method``.
+    """Case data of chapter 4's ``"uniform"`` or ``"tapered"`` beam with modes by ``method``,
+    strip theory (:func:`with_lattice` puts it on the doublet lattice).
 
-    Strip theory, or with ``lattice = (chordwise, spanwise)`` boxes the doublet lattice on
-    the beam's planform. b_ref is the thesis's Nastran reference semi-chord (its KFREQ
-    columns), as in the built-in ``uniform_beam.toml`` and ``tapered_beam.toml``.
+    b_ref is the thesis's Nastran reference semi-chord (its KFREQ columns), as in the
+    built-in ``uniform_beam.toml`` and ``tapered_beam.toml``.
     """
     dims = CHAPTER4_BEAMS[beam]
     elements = 10 if method == "lumped-mass" else 200  # the thesis's discretisations
@@ -148,9 +143,14 @@ def beam_case_data(
     )
     b_ref = builtin_toml(f"{beam}_beam.toml")["aero"]["reference_semi_chord"]
     data["aero"] = {"model": "strip", "reference_semi_chord": b_ref}
-    if lattice is not None:
-        data["aero"].update(model="dlm", chordwise_boxes=lattice[0], spanwise_boxes=lattice[1])
     return data
+
+
+def with_lattice(data: dict[str, Any], boxes: tuple[int, int]) -> dict[str, Any]:
+    """``data`` (a beam wing) on the doublet lattice of ``boxes`` = (chordwise, spanwise)
+    on the beam's planform, its b_ref kept."""
+    aero = {**data["aero"], "model": "dlm", "chordwise_boxes": boxes[0], "spanwise_boxes": boxes[1]}
+    return {**data, "aero": aero}
 
 
 def agard_case_data(
