@@ -216,3 +216,46 @@ def test_the_material_example_has_the_stated_frequencies(tmp_path: Path) -> None
         assert main(["modes", str(_write_example(tmp_path, EXAMPLES[3])), "--json"]) == 0
     frequencies = [m["frequency"] for m in json.loads(out.getvalue())["modes"]]
     assert [round(w, 2) for w in frequencies] == [7.55, 52.03]
+
+
+# --- the JSON reference ------------------------------------------------------------------
+
+JSON_DOC = DOCS / "json.md"
+
+
+def _json_keys(value: object, prefix: str = "") -> set[str]:
+    """Dotted keys of a JSON value; list items as ``key[].sub``."""
+    keys: set[str] = set()
+    if isinstance(value, dict):
+        for key, item in value.items():
+            path = f"{prefix}{key}"
+            keys.add(path)
+            if key != "critical":  # the first flutter entry, documented there
+                keys |= _json_keys(item, f"{path}.")
+    elif isinstance(value, list):
+        for item in value:
+            keys |= _json_keys(item, f"{prefix.removesuffix('.')}[].")
+    return keys
+
+
+def _cli_json(argv: list[str]) -> dict[str, typing.Any]:
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(argv) == 0
+    return typing.cast(dict[str, typing.Any], json.loads(out.getvalue()))
+
+
+def test_the_json_reference_matches_real_runs(tmp_path: Path) -> None:
+    material_wing = _write_example(tmp_path, EXAMPLES[3])  # a hump mode with a recovery
+    run = _cli_json(["run", str(material_wing), "--method", "pk", "--json"])
+    assert run["recoveries"] and run["critical"] == run["flutter"][0]
+    modes = _cli_json(["modes", str(material_wing), "--json"])
+    text = JSON_DOC.read_text()
+    run_part, modes_part = text.split("## `modes --json`")
+    run_keys = _json_keys(run) | {f"modes[].{k}" for k in ("family", "generalized_mass")}
+    assert documented_keys(run_part) == run_keys
+    assert documented_keys(modes_part) == set(modes)
+    assert _json_keys(modes) <= run_keys | {"name", "modes"}
+    example = json.loads(_blocks(JSON_DOC, "json")[0][1])
+    section_run = _cli_json(["run", str(_write_example(tmp_path, EXAMPLES[0])), "--json"])
+    assert _json_keys(example) == _json_keys(section_run)
