@@ -259,3 +259,33 @@ def test_the_json_reference_matches_real_runs(tmp_path: Path) -> None:
     example = json.loads(_blocks(JSON_DOC, "json")[0][1])
     section_run = _cli_json(["run", str(_write_example(tmp_path, EXAMPLES[0])), "--json"])
     assert _json_keys(example) == _json_keys(section_run)
+
+
+# --- the Python API page -----------------------------------------------------------------
+
+PYTHON_API = DOCS / "python-api.md"
+
+
+def test_the_python_api_page_runs_and_prints_what_it_says() -> None:
+    namespace: dict[str, typing.Any] = {}
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        for _, block in _blocks(PYTHON_API, "python"):
+            exec(compile(block, str(PYTHON_API), "exec"), namespace)  # noqa: S102
+    printed = out.getvalue().splitlines()
+    assert printed == [
+        "['determinant', 'k', 'pk']",
+        "k 161.8",
+        "pk 161.8",
+        "determinant 161.8",
+        "the pk method sweeps a SpeedGrid, got a KGrid",
+        "161.76 1.2525 rad/s k = 0.2323",
+        "mode 2 (alpha) True",
+        "divergence 232.34 30.0",
+        "0.5",
+        "pk 71.2 ['bending', 'torsion']",
+    ]
+    text = PYTHON_API.read_text()
+    for line in ("k 161.8", "pk 161.8", "determinant 161.8", "pk 71.2 ['bending', 'torsion']"):
+        assert f"`{line}`" in text
+    assert "`the pk method sweeps a\nSpeedGrid, got a KGrid`" in text
