@@ -99,12 +99,21 @@ def solve(
     ----------
     system : GeneralizedSystem
     grid : KGrid, SpeedGrid or array_like
-        The method's grid type (:attr:`SolverSpec.grid_type`); plain values are taken as
-        that type.
+        The sweep, of the method's grid type (:attr:`SolverSpec.grid_type`):
+
+        - ``"k"`` and ``"determinant"``: a :class:`KGrid` of reduced frequencies
+          ``k = omega b_ref / U`` (``b_ref`` is ``system.reference_semi_chord``);
+        - ``"pk"``: a :class:`SpeedGrid` of flight speeds (the system's speed unit).
+
+        Plain values (array, list, tuple) are sorted and taken as that type: k values for
+        ``"k"`` and ``"determinant"``, speeds for ``"pk"``.
     method : str or SolverSpec
         A name in :data:`SOLVERS`, or a spec not registered there.
     options : the method's options type, optional
-        Defaults to the options type's defaults.
+        ``"k"``: :class:`KOptions` (``refine``, ``xtol`` in k); ``"determinant"``:
+        :class:`DeterminantOptions` (``xtol`` in k); ``"pk"``: :class:`PKOptions`
+        (``tolerance`` on k, ``max_iterations``, ``refine``, ``xtol`` in speed). None:
+        the options type's defaults.
 
     Raises
     ------
