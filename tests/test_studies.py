@@ -64,7 +64,7 @@ def _raw(name: str) -> str:
 
 
 def test_nastran_references_are_the_files_and_its_tables_zero_crossing():
-    raw = tomllib.loads(_raw("thesis_chapter4_nastran.toml"))
+    raw = tomllib.loads(_raw("references/thesis_chapter4_nastran.toml"))
     for beam in CHAPTER4_BEAMS:
         stated = raw[beam]["flutter"]  # the flutter point the thesis states for the table
         assert nastran_pk(beam) == NASTRAN_PK[beam] == stated

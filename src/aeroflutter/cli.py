@@ -1,4 +1,4 @@
-"""Command line: ``aeroflutter run``, ``aeroflutter modes``, ``aeroflutter reproduce``.
+"""Command line: ``aeroflutter run``, ``modes``, ``cases`` and ``reproduce``.
 
 Exit codes: 0 success (also when no flutter is found in range), 2 invalid
 input or arguments (one message on stderr naming the field, no traceback), 1 internal
@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import textwrap
 import traceback
 import warnings
 from collections.abc import Sequence
@@ -18,8 +19,9 @@ from typing import Any, NoReturn
 
 import numpy as np
 
+from aeroflutter import __version__
 from aeroflutter.errors import AeroflutterWarning, CaseError, NumericalRangeError
-from aeroflutter.flutter.registry import method_names
+from aeroflutter.flutter.registry import METHOD_ALIASES, canonical_method, method_names
 from aeroflutter.report.json_text import strict_json
 from aeroflutter.report.output_folder import check_output_folder, staged_output
 from aeroflutter.resources import MEMORY_LIMIT_VARIABLE, check_memory, memory_limit
@@ -35,16 +37,57 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_INPUT, f"aeroflutter: error: {message}\n")
 
 
+def _method(name: str) -> str:
+    return canonical_method(name)  # "p-k" -> "pk"; argparse then checks the choices
+
+
+_EPILOG = (
+    "Exit codes: 0 success (also when no flutter is found in range), 2 invalid input "
+    "or arguments, 1 internal failure."
+)
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="aeroflutter", description="Aeroelastic flutter analysis.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    run = sub.add_parser("run", help="solve one case file")
-    run.add_argument("case", type=Path, help="case file (TOML)")
+    parser = _Parser(
+        prog="aeroflutter",
+        description="Aeroelastic flutter analysis.",
+        epilog=_EPILOG,
+    )
+    parser.add_argument(
+        "--version",
+        action="version",
+        version=f"aeroflutter {__version__}",
+        help="print the version",
+    )
+    sub = parser.add_subparsers(
+        dest="command", required=True, parser_class=_Parser, metavar="COMMAND", help="one of:"
+    )
+    case_help = "case file (TOML), or the name of a built-in case (see `aeroflutter cases`)"
+    run = sub.add_parser(
+        "run",
+        help="solve one case file or built-in case",
+        description="Solve one case (a TOML case file or a built-in case's name) and print "
+        "its flutter and divergence speeds.",
+        epilog=_EPILOG,
+    )
+    run.add_argument("case", help=case_help)
     run.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
     run.add_argument("--out", type=Path, help="write plots, results.json and reports here")
-    run.add_argument("--method", choices=method_names(), help="override [solver] method")
-    modes = sub.add_parser("modes", help="modal analysis of a wing case")
-    modes.add_argument("case", type=Path, help="wing case file (TOML)")
+    aliases = ", ".join(f"{a} = {n}" for a, n in METHOD_ALIASES.items())
+    run.add_argument(
+        "--method",
+        type=_method,
+        choices=method_names(),
+        help=f"override [solver] method: one of {', '.join(method_names())} ({aliases})",
+    )
+    modes = sub.add_parser(
+        "modes",
+        help="modal analysis of a wing case",
+        description="In-vacuo modes of a wing case (a TOML case file or a built-in wing "
+        "case's name): type and frequency of each.",
+        epilog=_EPILOG,
+    )
+    modes.add_argument("case", help=f"wing {case_help}")
     modes.add_argument("--json", action="store_true", help="print the modes as JSON on stdout")
     modes.add_argument("--out", type=Path, help="write mode_shapes.png and modes.json here")
     for command in (run, modes):
@@ -54,7 +97,26 @@ def _parser() -> argparse.ArgumentParser:
             help=f"refuse cases estimated to need more memory, e.g. 4G (default: "
             f"${MEMORY_LIMIT_VARIABLE}, else half the machine's memory)",
         )
-    rep = sub.add_parser("reproduce", help="every thesis case, with references, into a report")
+    cases = sub.add_parser(
+        "cases",
+        help="list the built-in cases, or copy one out",
+        description="List the built-in cases with their reference values, or write one "
+        "(with its data files) into a folder as a starting point.",
+        epilog=_EPILOG,
+    )
+    cases.add_argument(
+        "--copy",
+        nargs=2,
+        metavar=("NAME", "DIR"),
+        help="write built-in case NAME and its data files into folder DIR (never overwrites)",
+    )
+    rep = sub.add_parser(
+        "reproduce",
+        help="every thesis case, with references, into a report",
+        description="Run every study of the thesis with its references into one report "
+        "(report.html, report.md, results.json, plots).",
+        epilog=_EPILOG,
+    )
     rep.add_argument(
         "--out",
         type=Path,
@@ -62,6 +124,27 @@ def _parser() -> argparse.ArgumentParser:
         help="output folder (default: ./aeroflutter-report)",
     )
     return parser
+
+
+def _case_path(name: str) -> Path:
+    """The case file ``name`` names: an existing path always, else a built-in case."""
+    from aeroflutter.cases.library import builtin_case_names, builtin_case_path, is_reference_table
+
+    path = Path(name)
+    if path.exists():
+        if is_reference_table(path):
+            raise CaseError(
+                "",
+                f"{path} is a built-in reference table (published values the studies compare "
+                "with), not a case file; `aeroflutter cases` lists the runnable cases",
+            )
+        return path
+    builtin = builtin_case_path(name)
+    if builtin is not None:
+        return builtin
+    raise CaseError(
+        "", f"case file not found: {name}; built-in cases: {', '.join(builtin_case_names())}"
+    )
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -72,7 +155,7 @@ def _run(args: argparse.Namespace) -> int:
     limit = memory_limit(args.memory_limit)
     if args.out is not None:
         check_output_folder(args.out)
-    case = load_case(args.case)
+    case = load_case(_case_path(args.case))
     analysis = run_case(case, method=args.method, memory_limit=limit)
     data = analysis_to_json(analysis)
     if args.out is not None:
@@ -143,7 +226,7 @@ def _modes(args: argparse.Namespace) -> int:
     limit = memory_limit(args.memory_limit)
     if args.out is not None:
         check_output_folder(args.out)
-    case = load_case(args.case)
+    case = load_case(_case_path(args.case))
     if not isinstance(case, WingCase):
         raise CaseError("kind", 'modes needs a wing case (kind = "wing")')
     check_memory(structure_memory(case), limit)
@@ -180,15 +263,46 @@ def _emit(text: str) -> None:
         os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes at exit
 
 
+def _cases(args: argparse.Namespace) -> int:
+    from aeroflutter.cases.library import builtin_cases, copy_builtin_case
+
+    if args.copy is not None:
+        name, folder = args.copy
+        written = copy_builtin_case(name, Path(folder))
+        _emit("\n".join(f"wrote {path}" for path in written))
+        return EXIT_OK
+    lines = []
+    indent = " " * 16
+    for case in builtin_cases():
+        lines.append(f"{case.name:<15} {case.description or case.title}")
+        text = f"reference: {_reference_text(case.reference)}"
+        lines += textwrap.wrap(text, 100, initial_indent=indent, subsequent_indent=indent + "  ")
+    lines.append("")
+    lines.append("run one: aeroflutter run NAME; copy one out: aeroflutter cases --copy NAME DIR")
+    _emit("\n".join(lines))
+    return EXIT_OK
+
+
+def _reference_text(reference: dict[str, Any]) -> str:
+    """A case's ``[reference]`` values on one line, e.g. "flutter speed 162 (Fung (1955)...)"."""
+    labels = {
+        "flutter_speed": "flutter speed {:g}",
+        "flutter_frequency_hz": "{:g} Hz",
+        "divergence_speed": "divergence speed {:g}",
+    }
+    values = [labels[k].format(reference[k]) for k in labels if reference.get(k) is not None]
+    text = ", ".join(values) or "none"
+    source = reference.get("source")
+    return f"{text} ({source})" if source else text
+
+
 def _reproduce(args: argparse.Namespace) -> int:
+    from aeroflutter.pipeline.progress import progress_write
     from aeroflutter.report.document import comparison_table_text
     from aeroflutter.reproduce import reproduce
 
-    def progress(message: str) -> None:
-        print(message, file=sys.stderr, flush=True)
-
     with staged_output(args.out) as stage:  # checks --out before computing
-        rows = reproduce(stage, progress=progress)
+        rows = reproduce(stage, progress=progress_write)  # lines on stderr, above the bar
     _emit(
         comparison_table_text(rows)
         + f"\n\nreport written to {args.out}/report.html (and report.md, results.json, plots)"
@@ -199,7 +313,7 @@ def _reproduce(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``aeroflutter`` console script."""
     args = _parser().parse_args(argv)
-    handlers = {"run": _run, "modes": _modes, "reproduce": _reproduce}
+    handlers = {"run": _run, "modes": _modes, "cases": _cases, "reproduce": _reproduce}
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", AeroflutterWarning)  # reported in the output

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from aeroflutter.pipeline.progress import progress_items
 from aeroflutter.report.document import ComparisonRow, write_report
 from aeroflutter.report.json_text import strict_json
 from aeroflutter.report.studies import render_sections
@@ -21,7 +22,8 @@ def reproduce(out: Path, *, progress: Progress = print) -> list[ComparisonRow]:
     """Run every study of the built-in plan into ``out`` (report.md, report.html,
     results.json, plots); return the comparison rows."""
     plan = load_plan()
-    studies = [run_study(spec, progress) for spec in plan.studies]
+    specs = progress_items(plan.studies, "reproduce", total=len(plan.studies), unit="study")
+    studies = [run_study(spec, progress) for spec in specs]
     sections = render_sections(studies, out)
     write_report(out, plan.title, sections)
     results = {key: value for study in studies for key, value in study.results}

@@ -20,7 +20,7 @@ from pydantic import (
 )
 
 from aeroflutter.errors import MAGNITUDE_LIMIT, CaseError
-from aeroflutter.flutter import KGrid, SpeedGrid, method_names
+from aeroflutter.flutter import KGrid, SpeedGrid, canonical_method, method_names
 
 __all__ = [
     "DEFAULT_K_GRID",
@@ -99,7 +99,9 @@ K_RANGE = (1e-4, 100.0)
 class SolverTable(StrictModel):
     """``[solver]``: method, Theodorsen variant and the k / speed grids."""
 
-    method: str = Field(default="k", description="a method of the solver registry")
+    method: str = Field(
+        default="k", description='a method of the solver registry ("p-k" is read as "pk")'
+    )
     theodorsen: Literal["exact", "jones", "one-pole"] = "exact"
     reduced_frequency: GridTable | None = None
     speed: GridTable | None = None
@@ -113,6 +115,7 @@ class SolverTable(StrictModel):
     @classmethod
     def _registered_method(cls, name: str) -> str:
         names = method_names()
+        name = canonical_method(name)  # "p-k" -> "pk"
         if name not in names:
             choices = ", ".join(repr(n) for n in names[:-1]) + f" or {names[-1]!r}"
             raise ValueError(f"must be one of {choices}, got {name!r}")
@@ -130,11 +133,14 @@ class SolverTable(StrictModel):
 
 
 class CaseFileBase(StrictModel):
-    """What every case file has: its kind and name, ``[flow]``, ``[solver]`` and
-    ``[reference]``; each kind adds its own tables."""
+    """What every case file has: its kind, name and one-line description, ``[flow]``,
+    ``[solver]`` and ``[reference]``; each kind adds its own tables."""
 
     kind: str
     name: str = Field(min_length=1)
+    description: str = Field(
+        default="", max_length=200, description="one line on the case, shown by `aeroflutter cases`"
+    )
     flow: FlowTable = FlowTable()
     solver: SolverTable = SolverTable()
     reference: ReferenceTable = ReferenceTable()

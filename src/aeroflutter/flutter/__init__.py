@@ -8,11 +8,19 @@ from aeroflutter.flutter.grids import KGrid, SpeedGrid, SweepGrid
 from aeroflutter.flutter.kmethod import KOptions
 from aeroflutter.flutter.outcome import SolverOutcome
 from aeroflutter.flutter.pk import PKOptions
-from aeroflutter.flutter.registry import SOLVERS, SolverSpec, method_names, solve
+from aeroflutter.flutter.registry import (
+    METHOD_ALIASES,
+    SOLVERS,
+    SolverSpec,
+    canonical_method,
+    method_names,
+    solve,
+)
 from aeroflutter.flutter.result import Branch, FlutterPoint, FlutterResult, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 
 __all__ = [
+    "METHOD_ALIASES",
     "SOLVERS",
     "Branch",
     "DeterminantOptions",
@@ -27,6 +35,7 @@ __all__ = [
     "SpeedGrid",
     "SweepGrid",
     "WorkCounters",
+    "canonical_method",
     "divergence_speed",
     "method_names",
     "readonly_array",

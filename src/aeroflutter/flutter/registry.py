@@ -30,7 +30,7 @@ from aeroflutter.flutter.pk import PKOptions, pk_method
 from aeroflutter.flutter.result import FlutterResult, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
 
-__all__ = ["SOLVERS", "SolverSpec", "method_names", "solve"]
+__all__ = ["METHOD_ALIASES", "SOLVERS", "SolverSpec", "canonical_method", "method_names", "solve"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,11 +62,21 @@ def method_names() -> tuple[str, ...]:
     return tuple(SOLVERS)
 
 
+METHOD_ALIASES: dict[str, str] = {"p-k": "pk"}
+"""Other spellings of registered method names (the report writes "p-k"); accepted by
+:func:`solve`, the case schema and the CLI, which store the registered name."""
+
+
+def canonical_method(name: str) -> str:
+    """The registered name of method ``name`` (an alias resolved; other names unchanged)."""
+    return METHOD_ALIASES.get(name, name)
+
+
 def _spec(method: str | SolverSpec) -> SolverSpec:
     if isinstance(method, SolverSpec):
         return method
     try:
-        return SOLVERS[method]
+        return SOLVERS[canonical_method(method)]
     except KeyError:
         raise ValueError(f"unknown method {method!r}; valid: {list(SOLVERS)}") from None
 

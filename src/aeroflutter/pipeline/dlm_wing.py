@@ -11,13 +11,21 @@ from dataclasses import fields
 
 import numpy as np
 
-from aeroflutter.aero.dlm import BoxModes, DLMInputError, PanelGrid, Planform, dlm_system
+from aeroflutter.aero.dlm import (
+    BoxModes,
+    DLMInputError,
+    DLMOptions,
+    PanelGrid,
+    Planform,
+    dlm_system,
+)
 from aeroflutter.aero.spline import beam_surface, plate_spline
 from aeroflutter.aero.strip import interpolate_beam_shapes, numbered_mode_labels
 from aeroflutter.cases.wing import WingCase
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.pipeline.modes import modal_data, wing_modes
+from aeroflutter.pipeline.progress import progress_bar
 from aeroflutter.resources import aero_table_memory, check_memory, spline_memory
 from aeroflutter.structure.modes import Modes
 
@@ -123,15 +131,20 @@ def _dlm_wing_system(
         modes = BoxModes(z_l, z_r, s_r)
         gm, omega = beam.generalized_mass, beam.frequency
         labels, types = numbered_mode_labels(beam.mode_type), beam.mode_type
-    return dlm_system(
-        grid,
-        modes,
-        mass=np.diag(gm),
-        stiffness=np.diag(gm * omega**2),
-        density=case.flow.density,
-        mach=case.flow.mach,
-        reference_semi_chord=case.reference_semi_chord,
-        structural_damping=case.solver.structural_damping or 0.0,
-        dof_labels=labels,
-        dof_types=types,
-    )
+    options = DLMOptions()
+    total = len(options.k_table.k)
+    with progress_bar(total, f"Qhh table ({grid.area.size} boxes)", unit=" k") as update:
+        return dlm_system(
+            grid,
+            modes,
+            mass=np.diag(gm),
+            stiffness=np.diag(gm * omega**2),
+            density=case.flow.density,
+            mach=case.flow.mach,
+            reference_semi_chord=case.reference_semi_chord,
+            structural_damping=case.solver.structural_damping or 0.0,
+            dof_labels=labels,
+            dof_types=types,
+            options=options,
+            progress=update,
+        )

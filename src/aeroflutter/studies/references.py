@@ -1,18 +1,19 @@
-"""The one loader of the built-in data files (``aeroflutter/cases/builtin``).
+"""The published values the studies compare with, read from the built-in reference tables.
 
-Every published value the studies compare with is read from these files, with the
-provenance comments kept beside the numbers there, never typed into code again.
+The loader of the built-in data files is :mod:`aeroflutter.cases.library`; its functions
+are re-exported here for the studies.
 """
 
 from __future__ import annotations
 
-import json
-import tomllib
-from functools import cache
-from pathlib import Path
-from typing import Any
-
-import numpy as np
+from aeroflutter.cases.library import (
+    builtin_case,
+    builtin_csv,
+    builtin_json,
+    builtin_path,
+    builtin_text,
+    builtin_toml,
+)
 
 __all__ = [
     "agard_planform",
@@ -25,49 +26,6 @@ __all__ = [
     "builtin_toml",
     "nastran_pk",
 ]
-
-_BUILTIN = Path(__file__).resolve().parents[1] / "cases" / "builtin"
-
-
-def builtin_path(name: str) -> Path:
-    """Path of the built-in data file (or folder) ``name``, e.g. ``"agard445/modes.csv"``."""
-    path = _BUILTIN / name
-    if not path.exists():
-        raise FileNotFoundError(f"no built-in data file {name!r}")
-    return path
-
-
-def builtin_text(name: str) -> str:
-    """Text of the built-in file ``name`` (UTF-8)."""
-    return builtin_path(name).read_text(encoding="utf-8")
-
-
-@cache
-def _toml(name: str) -> str:
-    return builtin_text(name)
-
-
-def builtin_toml(name: str) -> dict[str, Any]:
-    """The parsed built-in TOML file ``name`` (a fresh dict on each call)."""
-    return tomllib.loads(_toml(name))
-
-
-def builtin_json(name: str) -> Any:
-    """The parsed built-in JSON file ``name``."""
-    return json.loads(builtin_text(name))
-
-
-def builtin_csv(name: str) -> np.ndarray:
-    """The built-in CSV file ``name`` as a structured array named by its header."""
-    return np.genfromtxt(builtin_path(name), delimiter=",", names=True)
-
-
-def builtin_case(name: str) -> Any:
-    """The validated built-in case of file stem ``name``, e.g. ``"fung_2dof"``."""
-    from aeroflutter.cases.loader import parse_case
-
-    path = builtin_path(f"{name}.toml")
-    return parse_case(builtin_toml(path.name), base_dir=path.parent)
 
 
 def nastran_pk(beam: str) -> dict[str, float]:

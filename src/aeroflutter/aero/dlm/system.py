@@ -18,6 +18,7 @@ imaginary parts); the k-method and p-k solvers then see an inexpensive ``Q(k)``,
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -181,11 +182,13 @@ def generalized_aero_table(
     *,
     reference_semi_chord: float,
     symmetric: bool = True,
+    progress: Callable[[int], None] | None = None,
 ) -> NDArray[np.complex128]:
     """``Qhh`` at the reduced frequencies ``k``, shape (n_k, n_modes, n_modes), per unit q.
 
     The influence matrices are formed and solved a block of k at a time, so that at most
-    about ``_AIC_BLOCK_BYTES`` of them are held at once.
+    about ``_AIC_BLOCK_BYTES`` of them are held at once; ``progress(n)``, when given, is
+    called after each block with the number of k values it computed.
     """
     k = np.asarray(k, dtype=float)
     boxes = grid.area.size
@@ -203,6 +206,8 @@ def generalized_aero_table(
         )  # normalwash w/U per mode, (n_k, n_boxes, n_modes)
         dcp = np.linalg.solve(D, W)
         out[start : start + kb.size] = np.einsum("ib,kbj->kij", weighted, dcp)
+        if progress is not None:
+            progress(kb.size)
     return out
 
 
@@ -212,7 +217,9 @@ class QhhTable:
     The operator a :func:`dlm_system` holds as its ``aero``. It starts at
     ``DLMOptions.k_table``; a request above its top extends the table
     (:meth:`ReducedFrequencyTable.extended_to`), computes Qhh at the new k values and
-    refits the splines. :attr:`table` is the table evaluated so far.
+    refits the splines. :attr:`table` is the table evaluated so far. ``progress`` is told
+    the k values of the starting table as they are computed (see
+    :func:`generalized_aero_table`).
     """
 
     def __init__(
@@ -222,12 +229,13 @@ class QhhTable:
         mach: float,
         reference_semi_chord: float,
         options: DLMOptions,
+        progress: Callable[[int], None] | None = None,
     ) -> None:
         self._grid, self._modes, self._mach = grid, modes, float(mach)
         self._b, self._symmetric = reference_semi_chord, options.symmetric
         self._table = options.k_table
         self._k = np.asarray(self._table.k, dtype=float)
-        self._values = self._compute(self._k)
+        self._values = self._compute(self._k, progress)
         self._fit()
 
     @property
@@ -255,7 +263,9 @@ class QhhTable:
         """b_ref of the table's reduced frequencies."""
         return self._b
 
-    def _compute(self, k: NDArray[np.float64]) -> NDArray[np.complex128]:
+    def _compute(
+        self, k: NDArray[np.float64], progress: Callable[[int], None] | None = None
+    ) -> NDArray[np.complex128]:
         return generalized_aero_table(
             self._grid,
             self._modes,
@@ -263,6 +273,7 @@ class QhhTable:
             self._mach,
             reference_semi_chord=self._b,
             symmetric=self._symmetric,
+            progress=progress,
         )
 
     def _fit(self) -> None:
@@ -303,6 +314,7 @@ def dlm_system(
     dof_labels: tuple[str, ...] = (),
     dof_types: tuple[str, ...] = (),
     options: DLMOptions = DLMOptions(),
+    progress: Callable[[int], None] | None = None,
 ) -> GeneralizedSystem:
     """The generalized system of a doublet-lattice wing on its modes.
 
@@ -310,9 +322,10 @@ def dlm_system(
     table's top, the table is extended there (never clamped). The system is built for
     one Mach number, as Nastran's flutter solutions are: the operator refuses another.
     Its ``aero`` is the :class:`QhhTable`: ``system.aero.table.k`` lists the reduced
-    frequencies at which Qhh was computed.
+    frequencies at which Qhh was computed. ``progress(n)`` is called as the starting
+    table's k values are computed (n of ``len(options.k_table.k)`` at a time).
     """
-    table = QhhTable(grid, modes, mach, reference_semi_chord, options)
+    table = QhhTable(grid, modes, mach, reference_semi_chord, options, progress)
     return GeneralizedSystem(  # the system's Mach number and b_ref are the table's
         mass=mass,
         damping=np.zeros_like(mass),

@@ -1,0 +1,204 @@
+"""The built-in data files (``aeroflutter/cases/builtin``): runnable cases and reference tables.
+
+The folder holds two kinds of files, kept apart:
+
+- **runnable cases**, ``builtin/*.toml`` (with their data files, e.g. ``agard445/``):
+  listed by ``aeroflutter cases``, run by name (``aeroflutter run fung_2dof``) and
+  written out as a starting point by ``aeroflutter cases --copy``;
+- **reference tables**, ``builtin/references/*.toml``: the published values the studies
+  compare with, with their provenance comments beside the numbers, and the plan of
+  ``aeroflutter reproduce``. They are not case files.
+
+Every published value the studies compare with is read through this loader, never typed
+into code again. A bare file name resolves in the case folder first, then among the
+reference tables, so ``builtin_toml("references_chapter2.toml")`` and
+``builtin_toml("references/references_chapter2.toml")`` read the same file.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import tomllib
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from aeroflutter.errors import CaseError
+
+__all__ = [
+    "BUILTIN_FOLDER",
+    "REFERENCE_FOLDER",
+    "BuiltinCase",
+    "builtin_case",
+    "builtin_case_names",
+    "builtin_case_path",
+    "builtin_cases",
+    "builtin_csv",
+    "builtin_json",
+    "builtin_path",
+    "builtin_text",
+    "builtin_toml",
+    "copy_builtin_case",
+    "is_reference_table",
+]
+
+BUILTIN_FOLDER = Path(__file__).resolve().parent / "builtin"
+"""The folder of the runnable built-in cases (and their data files)."""
+REFERENCE_FOLDER = BUILTIN_FOLDER / "references"
+"""The folder of the built-in reference tables (not case files)."""
+
+
+def builtin_path(name: str) -> Path:
+    """Path of the built-in data file (or folder) ``name``, e.g. ``"agard445/modes.csv"``
+    or ``"references_chapter2.toml"`` (a reference table, found in ``references/``)."""
+    for folder in (BUILTIN_FOLDER, REFERENCE_FOLDER):
+        path = folder / name
+        if path.exists():
+            return path
+    raise FileNotFoundError(f"no built-in data file {name!r}")
+
+
+def builtin_text(name: str) -> str:
+    """Text of the built-in file ``name`` (UTF-8)."""
+    return builtin_path(name).read_text(encoding="utf-8")
+
+
+@cache
+def _toml(name: str) -> str:
+    return builtin_text(name)
+
+
+def builtin_toml(name: str) -> dict[str, Any]:
+    """The parsed built-in TOML file ``name`` (a fresh dict on each call)."""
+    return tomllib.loads(_toml(name))
+
+
+def builtin_json(name: str) -> Any:
+    """The parsed built-in JSON file ``name``."""
+    return json.loads(builtin_text(name))
+
+
+def builtin_csv(name: str) -> np.ndarray:
+    """The built-in CSV file ``name`` as a structured array named by its header."""
+    return np.genfromtxt(builtin_path(name), delimiter=",", names=True)
+
+
+def builtin_case_names() -> tuple[str, ...]:
+    """The names (file stems) of the runnable built-in cases, sorted."""
+    return tuple(sorted(p.stem for p in BUILTIN_FOLDER.glob("*.toml")))
+
+
+def builtin_case_path(name: str) -> Path | None:
+    """The file of the runnable built-in case ``name`` (``"fung_2dof"`` or
+    ``"fung_2dof.toml"``); None when there is none of that name."""
+    stem = name.removesuffix(".toml")
+    if stem in builtin_case_names():
+        return BUILTIN_FOLDER / f"{stem}.toml"
+    return None
+
+
+def is_reference_table(path: str | Path) -> bool:
+    """True when ``path`` is one of the built-in reference tables (not a case file)."""
+    try:
+        return Path(path).resolve().parent == REFERENCE_FOLDER
+    except OSError:
+        return False
+
+
+def builtin_case(name: str) -> Any:
+    """The validated built-in case of file stem ``name``, e.g. ``"fung_2dof"``."""
+    from aeroflutter.cases.loader import parse_case
+
+    path = builtin_case_path(name)
+    if path is None:
+        raise FileNotFoundError(f"no built-in case {name!r}")
+    return parse_case(builtin_toml(path.name), base_dir=path.parent)
+
+
+@dataclass(frozen=True, slots=True)
+class BuiltinCase:
+    """A runnable built-in case as ``aeroflutter cases`` lists it.
+
+    Attributes
+    ----------
+    name : str
+        The file stem, which ``aeroflutter run NAME`` takes.
+    title : str
+        The case's ``name`` key.
+    description : str
+        Its ``description`` key (one line).
+    reference : dict
+        Its ``[reference]`` table (``source``, ``flutter_speed``, ...), as written.
+    path : Path
+    """
+
+    name: str
+    title: str
+    description: str
+    reference: dict[str, Any]
+    path: Path
+
+
+def builtin_cases() -> tuple[BuiltinCase, ...]:
+    """Every runnable built-in case, sorted by name."""
+    cases = []
+    for name in builtin_case_names():
+        data = builtin_toml(f"{name}.toml")
+        cases.append(
+            BuiltinCase(
+                name=name,
+                title=str(data.get("name", name)),
+                description=str(data.get("description", "")),
+                reference=dict(data.get("reference", {})),
+                path=BUILTIN_FOLDER / f"{name}.toml",
+            )
+        )
+    return tuple(cases)
+
+
+def _data_files(path: Path) -> list[str]:
+    """The data files a built-in case names (relative to the case file), with the README
+    of each of their folders (their provenance)."""
+    structure = tomllib.loads(path.read_text(encoding="utf-8")).get("structure", {})
+    files: list[str] = []
+    for key in ("modes_file", "shapes_file"):
+        name = structure.get(key)
+        if isinstance(name, str) and name not in files:
+            files.append(name)
+    for name in list(files):
+        readme = Path(name).parent / "README.md"
+        if str(readme) not in files and (path.parent / readme).is_file():
+            files.append(str(readme))
+    return files
+
+
+def copy_builtin_case(name: str, folder: Path) -> list[Path]:
+    """Write the built-in case ``name`` and its data files into ``folder`` (created if
+    missing), keeping their relative paths; return the files written.
+
+    Raises
+    ------
+    CaseError
+        There is no built-in case ``name``, ``folder`` is not a folder, or one of the
+        files exists already (nothing is overwritten, nothing is written).
+    """
+    source = builtin_case_path(name)
+    if source is None:
+        raise CaseError(
+            "case", f"no built-in case {name!r}; built-in cases: {', '.join(builtin_case_names())}"
+        )
+    if folder.exists() and not folder.is_dir():
+        raise CaseError("DIR", f"{folder} exists and is not a folder")
+    pairs = [(source, folder / source.name)]
+    pairs += [(source.parent / f, folder / f) for f in _data_files(source)]
+    for _, target in pairs:
+        if target.exists() or target.is_symlink():
+            raise CaseError("DIR", f"{target} exists already (nothing was overwritten)")
+    for origin, target in pairs:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(origin, target)
+    return [target for _, target in pairs]
