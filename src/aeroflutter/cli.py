@@ -119,19 +119,9 @@ def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
 
 
 def _run_summary(data: dict[str, Any]) -> str:
-    lines = [f"{data['name']} ({data['method']} method)"]
-    crit = data["critical"]
-    if crit is None:
-        lines.append("no flutter in range")
-    else:
-        lines.append(
-            f"flutter speed {crit['speed']:.6g} at {crit['frequency']:.6g} rad/s "
-            f"({crit['frequency_hz']:.6g} Hz), k = {crit['reduced_frequency']:.5g}"
-        )
-    if data["divergence_speed"] is not None:
-        lines.append(f"divergence speed {data['divergence_speed']:.6g}")
-    lines += [f"warning: {w}" for w in data["warnings"]]
-    return "\n".join(lines)
+    from aeroflutter.report.terminal import run_summary
+
+    return run_summary(data)
 
 
 def _modes(args: argparse.Namespace) -> int:

@@ -8,9 +8,10 @@ from typing import Any
 
 import numpy as np
 
-from aeroflutter.pipeline.result import Analysis, ModeEntry
+from aeroflutter.pipeline.result import Analysis, ModeEntry, Reference
+from aeroflutter.records.comparison import reference_checks, row_to_json
 
-__all__ = ["analysis_to_json", "finite_or_none", "modes_to_json"]
+__all__ = ["analysis_to_json", "finite_or_none", "modes_to_json", "reference_to_json"]
 
 
 def finite_or_none(value: float | None) -> float | None:
@@ -38,8 +39,28 @@ def modes_to_json(modes: Iterable[ModeEntry]) -> list[dict[str, Any]]:
     return entries
 
 
+def reference_to_json(
+    name: str, reference: Reference, critical: dict[str, Any] | None, divergence: float | None
+) -> dict[str, Any] | None:
+    """A case's ``[reference]`` and the run's checks against it (``checks``: one row per
+    value given, with a verdict; the tolerances are
+    :data:`aeroflutter.records.comparison.RUN_TOLERANCES`); None for a case without one."""
+    values = {
+        "flutter_speed": reference.flutter_speed,
+        "flutter_frequency_hz": reference.flutter_frequency_hz,
+        "divergence_speed": reference.divergence_speed,
+    }
+    if not reference.source and all(v is None for v in values.values()):
+        return None
+    data: dict[str, Any] = {"source": reference.source, **values}
+    rows = reference_checks(name, data, critical, divergence)
+    data["checks"] = [row_to_json(r) for r in rows]
+    return data
+
+
 def analysis_to_json(analysis: Analysis) -> dict[str, Any]:
-    """The ``run --json`` object, plus ``divergence`` points and ``work``."""
+    """The ``run --json`` object, plus ``divergence`` points and ``work``; ``reference``
+    (:func:`reference_to_json`) where the case has a ``[reference]``."""
     result = analysis.result
     flutter = []
     for p in result.onsets:
@@ -64,7 +85,7 @@ def analysis_to_json(analysis: Analysis) -> dict[str, Any]:
         for p in result.flutter_points
         if p.kind == "recovery"
     ]
-    return {
+    data: dict[str, Any] = {
         "name": analysis.name,
         "kind": analysis.kind,
         "method": result.method,
@@ -81,3 +102,9 @@ def analysis_to_json(analysis: Analysis) -> dict[str, Any]:
             "root_evaluations": result.work.root_evaluations,
         },
     }
+    reference = reference_to_json(
+        analysis.name, analysis.reference, data["critical"], data["divergence_speed"]
+    )
+    if reference is not None:
+        data["reference"] = reference
+    return data
