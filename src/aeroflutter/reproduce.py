@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aeroflutter.report.document import ComparisonRow, write_report
+from aeroflutter.report.document import ComparisonRow, comparison_json, write_report
 from aeroflutter.report.json_text import strict_json
 from aeroflutter.report.studies import render_sections
 from aeroflutter.studies.data import Progress
@@ -19,11 +19,12 @@ __all__ = ["reproduce"]
 
 def reproduce(out: Path, *, progress: Progress = print) -> list[ComparisonRow]:
     """Run every study of the built-in plan into ``out`` (report.md, report.html,
-    results.json, plots); return the comparison rows."""
+    results.json with the report's ``comparison``, plots); return the comparison rows."""
     plan = load_plan()
     studies = [run_study(spec, progress) for spec in plan.studies]
     sections = render_sections(studies, out)
     write_report(out, plan.title, sections)
     results = {key: value for study in studies for key, value in study.results}
+    results["comparison"] = comparison_json(sections)
     (out / "results.json").write_text(strict_json(results), encoding="utf-8")
     return [row for s in sections for row in s.rows]

@@ -3,6 +3,7 @@ its verdict; and the checks of a case's ``[reference]``."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -92,7 +93,7 @@ class ComparisonRow:
         return self.role != "published"
 
 
-def count_verdicts(rows: list[ComparisonRow] | tuple[ComparisonRow, ...]) -> dict[str, int]:
+def count_verdicts(rows: Sequence[ComparisonRow]) -> dict[str, int]:
     """``{"checks", "within", "outside", "other"}`` over the judged rows."""
     judged = [r for r in rows if r.judged]
     within = sum(r.verdict == WITHIN for r in judged)

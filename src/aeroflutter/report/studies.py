@@ -22,6 +22,9 @@ def _row(row: Row) -> ComparisonRow:
         row.thesis,
         row.aeroflutter,
         fill(row.note, row.values),
+        role=row.role,
+        against=row.against,
+        tolerance=row.tolerance,
     )
 
 

@@ -23,9 +23,11 @@ from aeroflutter.studies.data import (
     Row,
     Section,
     StudyResult,
+    Tolerances,
     Value,
     fill,
     quiet,
+    tolerance,
 )
 from aeroflutter.studies.references import builtin_path, builtin_toml
 
@@ -69,11 +71,14 @@ class ModalComparisonRow:
 @dataclass(frozen=True, slots=True)
 class BeamModesStudy:
     """The beams' modal comparison; ``plot_method`` with ``plot_modes`` bending + torsion
-    modes draws the shapes and gives the polynomial fits."""
+    modes draws the shapes and gives the polynomial fits; ``tolerances``: ``same_method``
+    (ours against the thesis's value by the same method), ``solid_model`` (our beam
+    against the thesis's Nastran solid model)."""
 
     beams: tuple[str, ...] = ("uniform", "tapered")
     plot_method: Method = "timoshenko"
     plot_modes: int = 2
+    tolerances: Tolerances = ()
 
 
 def load_thesis_modes() -> dict[str, Any]:
@@ -211,9 +216,10 @@ _TEXT = (
     "Inputs: the beams as reconstructed in docs/thesis-inputs.md (the thesis gave "
     "their dimensions only in figures): 3.0 m span, uniform 0.9 m x 10 mm, double tapered "
     "1.0 m x 10 mm to 0.5 m x 5 mm, aluminium E = 70 GPa, nu = 0.35, rho = 2700 kg/m^3, "
-    "EI = E c h^3 / 12. Reference = the frequencies these inputs reproduce; "
-    "thesis = its value for the same method; aeroflutter = ours with the same method "
-    "and discretisation (Nastran rows: ours by Euler-Bernoulli).",
+    "EI = E c h^3 / 12. Reference = the thesis's value for the same method; "
+    "aeroflutter = ours with the same method and discretisation (Nastran rows: ours by "
+    "Euler-Bernoulli); each note starts with the converged frequency the reconstructed "
+    "inputs reproduce (docs/thesis-inputs.md).",
     "Polynomial fits of the normalised shapes in y* = y/l, highest power first:",
 )
 
@@ -264,13 +270,28 @@ def compute_beam_modes(spec: BeamModesStudy, progress: Progress = quiet) -> Stud
         "Chapter 4: natural modes of the beams",
         (*_TEXT, *(f.replace("{", "{{").replace("}", "}}") for f in fits)),
         (),
-        tuple(
-            Row(r.case, r.quantity, r.reference, r.thesis, r.aeroflutter, r.note, r.values)
-            for r in rows
-        ),
+        tuple(_report_row(r, spec) for r in rows),
         tuple(plots),
     )
     return StudyResult((section,), (("chapter4_modes", results),))
+
+
+_TARGET = "Inputs' converged target {reference:.4g} rad/s. "
+
+
+def _report_row(row: ModalComparisonRow, spec: BeamModesStudy) -> Row:
+    """The report's row: ours against the thesis's printed value by the same method."""
+    name = "solid_model" if row.method == "nastran" else "same_method"
+    return Row(
+        row.case,
+        row.quantity,
+        row.thesis,
+        None,
+        row.aeroflutter,
+        _TARGET + row.note,
+        tolerance=tolerance(spec.tolerances, name),
+        values=row.values,
+    )
 
 
 def _plain_note(row: ModalComparisonRow) -> str:

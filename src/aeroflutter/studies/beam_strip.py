@@ -14,7 +14,15 @@ from aeroflutter.pipeline import run_case, solve_system, wing_modes
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.polyfit import polynomial_modes
-from aeroflutter.studies.data import Progress, Row, Section, StudyResult, quiet
+from aeroflutter.studies.data import (
+    Progress,
+    Row,
+    Section,
+    StudyResult,
+    Tolerances,
+    quiet,
+    tolerance,
+)
 from aeroflutter.studies.references import builtin_toml, nastran_pk
 from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, vg_plot
 from aeroflutter.studies.thesis_wings import beam_case_data
@@ -35,7 +43,10 @@ class BeamStripStudy:
     """One chapter-4 beam by strip theory: ``methods`` x ``solvers``; the V-g plot of
     ``plot_method`` (p-k); p-k on the thesis's printed ``thesis_polynomials``; the
     ``mode_counts`` on Euler-Bernoulli modes (the first is the reference); ``route_notes``
-    the extra words on a thesis-polynomial row, by method."""
+    the extra words on a thesis-polynomial row, by method; ``tolerances``:
+    ``nastran_speed``, ``nastran_frequency`` (against the thesis's Nastran), ``methods``
+    (k against p-k), ``modal_methods`` (each modal method against ``plot_method``),
+    ``polynomial_route``, ``mode_count``."""
 
     beam: str
     methods: tuple[str, ...]
@@ -44,6 +55,7 @@ class BeamStripStudy:
     thesis_polynomials: tuple[str, ...] = ("lumped-mass", "euler-bernoulli", "timoshenko")
     mode_counts: tuple[int, ...] = (1, 2, 3)
     route_notes: tuple[tuple[str, str], ...] = ()
+    tolerances: Tolerances = ()
 
 
 def nastran_zero_damping(beam: str) -> tuple[float, float]:
@@ -116,49 +128,96 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
     label = f"{beam} beam"
     nastran = nastran_pk(beam)
     u_table, f_table = nastran_zero_damping(beam)
-    rows = [
+    tol = {name: tolerance(spec.tolerances, name) for name, _ in spec.tolerances}
+    published = [
         Row(
             label,
             "Nastran p-k flutter speed [m/s]",
             nastran["speed"],
             u_table,
             None,
-            "thesis column: zero crossing of its printed table",
+            "thesis's Nastran DLM p-k as stated; thesis column: zero crossing of its printed table",
+            role="published",
         ),
-        Row(label, "Nastran p-k flutter frequency [Hz]", nastran["frequency_hz"], f_table, None),
+        Row(
+            label,
+            "Nastran p-k flutter frequency [Hz]",
+            nastran["frequency_hz"],
+            f_table,
+            None,
+            role="published",
+        ),
     ]
+    rows: list[Row] = []
+    checks: list[Row] = []
     plots = []
     results = []
+    pk_speeds: dict[str, float | None] = {}
     for method in spec.methods:
         case = parse_case(beam_case_data(beam, method))
+        speeds: dict[str, float | None] = {}
         for solver in spec.solvers:
             progress(f"  {beam} beam, {method} modes: {solver}")
             run = run_case(case, method=solver)
             results.append((f"chapter4/{beam}/{method}/{solver}", analysis_to_json(run)))
-            rows.append(
-                Row(
-                    label,
-                    f"flutter speed [m/s], {method}, {solver}",
-                    nastran["speed"],
-                    None,
-                    critical_speed(run),
-                    _NASTRAN_NOTE,
-                )
-            )
+            speeds[solver] = critical_speed(run)
             if solver == "pk":
+                pk_speeds[method] = speeds[solver]
                 rows.append(
                     Row(
                         label,
-                        f"flutter frequency [Hz], {method}",
+                        f"flutter speed [m/s], {method}, pk",
+                        nastran["speed"],
+                        None,
+                        speeds[solver],
+                        _NASTRAN_NOTE,
+                        tolerance=tol["nastran_speed"],
+                    )
+                )
+                rows.append(
+                    Row(
+                        label,
+                        f"flutter frequency [Hz], {method}, pk",
                         nastran["frequency_hz"],
                         None,
                         critical_frequency_hz(run),
                         _NASTRAN_NOTE,
+                        tolerance=tol["nastran_frequency"],
                     )
                 )
                 if method == spec.plot_method:
                     file = f"chapter4_{beam}_{method}_pk.png"
                     plots.append(vg_plot(run, file, f"{beam} beam: EB modes, p-k", "U [m/s]"))
+        for solver in spec.solvers:
+            if solver != "pk" and "pk" in speeds:
+                checks.append(
+                    Row(
+                        label,
+                        f"flutter speed [m/s], {method}, {solver}",
+                        speeds["pk"],
+                        None,
+                        speeds[solver],
+                        f"the {solver} method against p-k, {method} modes",
+                        role="cross-check",
+                        against="p-k",
+                        tolerance=tol["methods"],
+                    )
+                )
+    for method, speed in pk_speeds.items():
+        if method != spec.plot_method and spec.plot_method in pk_speeds:
+            checks.append(
+                Row(
+                    label,
+                    f"p-k flutter speed [m/s], {method} modes",
+                    pk_speeds[spec.plot_method],
+                    None,
+                    speed,
+                    f"modal methods against each other: {method} against {spec.plot_method}",
+                    role="cross-check",
+                    against=f"{spec.plot_method} modes",
+                    tolerance=tol["modal_methods"],
+                )
+            )
     eb = parse_case(beam_case_data(beam, "euler-bernoulli"))
     route_notes = dict(spec.route_notes)
     printed = builtin_toml("thesis_chapter4_modes.toml")[beam]
@@ -173,37 +232,44 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
                 None,
                 _strip_speed(eb, thesis_polynomial_modes(beam, method)),
                 _THESIS_ROUTE_NOTE + (f"; {extra}" if extra else ""),
-                _printed_values(printed, method),
+                tolerance=tol["nastran_speed"],
+                values=_printed_values(printed, method),
             )
         )
     eb_speed = critical_speed(run_case(eb, method="pk"))
-    rows.append(
+    checks.append(
         Row(
             label,
-            "p-k speed, polynomial-fit route vs nodal shapes",
+            "p-k flutter speed [m/s], polynomial-fit route",
             eb_speed,
             None,
             _strip_speed(eb, polynomial_modes(wing_modes(eb))),
-            "the thesis's 4th-order fits, strip-integrated mass",
+            "the thesis's route: 4th-order fits of our shapes, strip-integrated mass",
+            role="cross-check",
+            against="nodal shapes",
+            tolerance=tol["polynomial_route"],
         )
     )
     base, *more_counts = spec.mode_counts
     for n in more_counts:
         more = parse_case(beam_case_data(beam, "euler-bernoulli", bending=n, torsion=n))
-        rows.append(
+        checks.append(
             Row(
                 label,
-                f"p-k speed, {n}+{n} vs {base}+{base} modes",
+                f"p-k flutter speed [m/s], {n}+{n} modes",
                 eb_speed,
                 None,
                 critical_speed(run_case(more, method="pk")),
+                role="cross-check",
+                against=f"{base}+{base} modes",
+                tolerance=tol["mode_count"],
             )
         )
     section = Section(
         f"Chapter 4: {beam} beam, strip theory vs Nastran",
         (_TEXT,),
         (("beam", beam), ("speed", nastran["speed"]), ("frequency_hz", nastran["frequency_hz"])),
-        tuple(rows),
+        (*published, *rows, *checks),
         tuple(plots),
     )
     return StudyResult((section,), tuple(results))

@@ -10,7 +10,16 @@ import numpy as np
 from aeroflutter.aero.theodorsen import theodorsen_exact, theodorsen_jones, theodorsen_one_pole
 from aeroflutter.pipeline import Analysis, run_case
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import Progress, Row, Section, StudyResult, Value, quiet
+from aeroflutter.studies.data import (
+    Progress,
+    Row,
+    Section,
+    StudyResult,
+    Tolerances,
+    Value,
+    quiet,
+    tolerance,
+)
 from aeroflutter.studies.references import builtin_case, builtin_toml
 from aeroflutter.studies.solved import critical_speed, vg_plot
 
@@ -26,6 +35,7 @@ class TheodorsenStudy:
 
     table: str = "theodorsen_table"
     error_range: tuple[float, float, int] = (0.01, 2.0, 400)
+    tolerances: Tolerances = ()
 
 
 _THEODORSEN_TEXT = (
@@ -41,10 +51,19 @@ def compute_theodorsen(spec: TheodorsenStudy, progress: Progress = quiet) -> Stu
     k = np.array(ref["k"])
     exact = theodorsen_exact(k)
     rows = []
+    table_tolerance = tolerance(spec.tolerances, "table")
     for i, kk in enumerate(k):
         for part, value in (("F", float(exact[i].real)), ("G", float(exact[i].imag))):
             rows.append(
-                Row("C(k) exact", f"{part}(k = {kk:g})", ref[part][i], None, value, "4-digit table")
+                Row(
+                    "C(k) exact",
+                    f"{part}(k = {kk:g})",
+                    ref[part][i],
+                    None,
+                    value,
+                    ref["source"],
+                    tolerance=table_tolerance,
+                )
             )
     k_min, k_max, count = spec.error_range
     kk = np.geomspace(k_min, k_max, int(count))
@@ -69,7 +88,9 @@ class SectionStudy:
     ``case`` names the built-in case file and its table in references_chapter2.toml;
     ``speed_divisor`` "b_omega_h" reports speeds as U/(b omega_h); ``divergence_after``
     names the method whose row the closed-form divergence row follows; ``plots`` the
-    methods whose V-g / V-f plot is drawn; ``notes`` the section's paragraph templates.
+    methods whose V-g / V-f plot is drawn; ``notes`` the section's paragraph templates;
+    ``tolerances``: ``speed`` (against the reference), ``methods`` (each method against
+    the first), ``divergence`` (against the closed form).
     Their fields: ``speed_<method>``, ``reference``, ``thesis_<method>`` (where the
     thesis printed one), ``spread`` (largest relative difference between the methods),
     ``below_reference_pct`` (of the last method's speed), ``thesis_<method>_below_pct``
@@ -83,6 +104,7 @@ class SectionStudy:
     divergence_after: str = ""
     plots: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    tolerances: Tolerances = ()
 
 
 def _reported_speed(spec: SectionStudy, analysis: Analysis) -> float | None:
@@ -95,7 +117,7 @@ def _reported_speed(spec: SectionStudy, analysis: Analysis) -> float | None:
     return speed / (s.semi_chord * s.omega_plunge)
 
 
-def _divergence_row(analysis: Analysis) -> Row:
+def _divergence_row(analysis: Analysis, spec: SectionStudy) -> Row:
     s = analysis.case.section
     closed = (
         s.semi_chord
@@ -108,7 +130,10 @@ def _divergence_row(analysis: Analysis) -> Row:
         float(closed),
         None,
         analysis.result.divergence_speed,
-        "closed form U_D = b w_alpha r sqrt(mu/(1 + 2a))",
+        "divergence eigenproblem against the closed form U_D = b w_alpha r sqrt(mu/(1 + 2a))",
+        role="cross-check",
+        against="closed form",
+        tolerance=tolerance(spec.tolerances, "divergence"),
     )
 
 
@@ -117,9 +142,11 @@ def compute_section(spec: SectionStudy, progress: Progress = quiet) -> StudyResu
     case = builtin_case(spec.case)
     ref = builtin_toml(REFERENCES)[spec.case]
     rows: list[Row] = []
+    checks: list[Row] = []
     plots = []
     results = []
     speeds: dict[str, float | None] = {}
+    first = spec.methods[0]
     for method in spec.methods:
         progress(f"  {case.name}: {method} method")
         analysis = run_case(case, method=method)
@@ -132,15 +159,32 @@ def compute_section(spec: SectionStudy, progress: Progress = quiet) -> StudyResu
                 ref["reference"],
                 ref.get(f"thesis_{method}"),
                 value,
-                ref["source"] if method == spec.methods[0] else "",
+                ref["source"] if method == first else "",
+                tolerance=tolerance(spec.tolerances, "speed"),
             )
         )
+        if method != first:
+            checks.append(
+                Row(
+                    case.name,
+                    f"{ref['quantity']}, {method}",
+                    speeds[first],
+                    None,
+                    value,
+                    f"the {method} method against the {first} method",
+                    role="cross-check",
+                    against=f"{first} method",
+                    tolerance=tolerance(spec.tolerances, "methods"),
+                )
+            )
         if method in spec.plots and (analysis.result.branches or analysis.result.flutter_points):
             title = f"{case.name}: {method} method"
             plots.append(vg_plot(analysis, f"{spec.case}_{method}.png", title, spec.speed_label))
         if method == spec.divergence_after:
-            rows.append(_divergence_row(analysis))
-    section = Section(case.name, spec.notes, _note_values(ref, speeds), tuple(rows), tuple(plots))
+            checks.append(_divergence_row(analysis, spec))
+    section = Section(
+        case.name, spec.notes, _note_values(ref, speeds), (*rows, *checks), tuple(plots)
+    )
     return StudyResult((section,), tuple(results))
 
 

@@ -9,7 +9,16 @@ import numpy as np
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import run_case
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import MapPlot, Progress, Row, Section, StudyResult, quiet
+from aeroflutter.studies.data import (
+    MapPlot,
+    Progress,
+    Row,
+    Section,
+    StudyResult,
+    Tolerances,
+    quiet,
+    tolerance,
+)
 from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, flutter_rows, vg_plot
 from aeroflutter.studies.thesis_wings import SEA_LEVEL_DENSITY, nine_wing_case_data
 
@@ -19,11 +28,13 @@ __all__ = ["NineWingStudy", "compute_nine_wings"]
 @dataclass(frozen=True, slots=True)
 class NineWingStudy:
     """The AR x TR wings; ``mode_counts`` n give n bending + n torsion modes (the first
-    is the reference of the mode-count table)."""
+    is the reference of the mode-count table); ``tolerances``: ``methods`` (p-k against k),
+    ``mode_count`` (more modes against the first count)."""
 
     aspect_ratios: tuple[float, ...]
     thickness_ratios: tuple[float, ...]
     mode_counts: tuple[int, ...] = (1, 2, 3)
+    tolerances: Tolerances = ()
 
 
 _TEXT = (
@@ -32,9 +43,9 @@ _TEXT = (
     "3.67), strip theory with the exact Theodorsen function, sea-level air ({density:g} "
     "kg/m^3; the source's density is not in the thesis). The thesis prints no flutter "
     "speeds for these wings (its figures 3.4-3.23 are not in the text), so the table "
-    "compares the two solvers: reference = k-method, aeroflutter = p-k."
+    "checks the two solvers against each other: p-k against the k-method."
 )
-_COUNTS = "Effect of more assumed modes: reference = {n} bending + {n} torsion mode."
+_COUNTS = "Effect of more assumed modes: each against {n} bending + {n} torsion mode."
 
 
 def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> StudyResult:
@@ -56,13 +67,17 @@ def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> Study
             results.append((f"chapter3/{tag}/pk", analysis_to_json(pk_run)))
             u_k, u_pk = critical_speed(k_run), critical_speed(pk_run)
             speed_map[i, j] = np.nan if u_pk is None else u_pk
+            methods = tolerance(spec.tolerances, "methods")
             rows += flutter_rows(
                 case.name,
                 pk_run,
-                ": p-k vs k",
+                ", p-k",
                 (u_k, critical_frequency_hz(k_run)),
-                note="k-method {u_k} m/s",
+                note="p-k against the k-method ({u_k} m/s)",
                 values=(("u_k", None if u_k is None else round(u_k, 2)),),
+                tolerances=(methods, methods),
+                role="cross-check",
+                against="k-method",
             )
             plots.append(
                 vg_plot(
@@ -76,10 +91,13 @@ def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> Study
                 count_rows.append(
                     Row(
                         case.name,
-                        f"k-method speed, {n}+{n} vs {base}+{base} modes",
+                        f"k-method flutter speed [m/s], {n}+{n} modes",
                         u_k,
                         None,
                         critical_speed(more),
+                        role="cross-check",
+                        against=f"{base}+{base} modes",
+                        tolerance=tolerance(spec.tolerances, "mode_count"),
                     )
                 )
     speed_plot = MapPlot(

@@ -12,7 +12,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from aeroflutter.records.comparison import ComparisonRow
+from aeroflutter.records.comparison import ComparisonRow, Tolerance
 from aeroflutter.records.plot_data import ModeShapes, VgCurves
 
 __all__ = [
@@ -23,16 +23,21 @@ __all__ = [
     "Row",
     "Section",
     "StudyResult",
+    "Tolerances",
     "Value",
     "Values",
     "VgPlot",
     "fill",
     "quiet",
+    "tolerance",
 ]
 
 Value = float | str | None
 Values = tuple[tuple[str, Value], ...]
 Progress = Callable[[str], None]
+Tolerances = tuple[tuple[str, tuple[tuple[str, Any], ...]], ...]
+"""A study's ``[study.tolerances]`` table of the plan file, frozen: name -> ((key,
+value), ...) with the keys ``relative`` or ``absolute``, and ``reason``."""
 
 
 def quiet(message: str) -> None:
@@ -41,8 +46,9 @@ def quiet(message: str) -> None:
 
 @dataclass(frozen=True, slots=True)
 class Row(ComparisonRow):
-    """One comparison line: case, quantity, the reference (published or computed), the
-    thesis's value, ours; ``note`` is a template filled from ``values``."""
+    """One comparison line: case, quantity, the reference (``role`` says whether it is
+    published, or aeroflutter's own by the route ``against`` names), the thesis's value,
+    ours, the tolerance; ``note`` is a template filled from ``values``."""
 
     values: Values = ()
 
@@ -121,3 +127,24 @@ _FORMATTER = _Formatter()
 def fill(template: str, values: Values | Mapping[str, Any]) -> str:
     """``template`` with its ``{name:spec}`` fields filled from ``values``."""
     return _FORMATTER.vformat(template, (), dict(values))
+
+
+def tolerance(table: Tolerances, name: str) -> Tolerance:
+    """The tolerance ``name`` of a study's ``tolerances`` table (from the plan file).
+
+    Raises
+    ------
+    ValueError
+        When the table lacks ``name``, or the entry is not one of ``relative`` or
+        ``absolute`` with a ``reason``.
+    """
+    entries = dict(table)
+    if name not in entries:
+        raise ValueError(f"the study's tolerances lack {name!r} (have {sorted(entries)})")
+    entry = dict(entries[name])
+    kinds = [k for k in ("relative", "absolute") if k in entry]
+    if len(kinds) != 1 or not entry.get("reason") or set(entry) - {*kinds, "reason"}:
+        raise ValueError(
+            f"tolerance {name!r} needs one of relative or absolute, and a reason: {entry}"
+        )
+    return Tolerance(float(entry[kinds[0]]), kinds[0] == "absolute", str(entry["reason"]))

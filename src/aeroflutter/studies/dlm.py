@@ -12,7 +12,16 @@ from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import Analysis, build_system, run_case, solve_system, wing_modes
 from aeroflutter.pipeline.run import analysis_of
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import Progress, Row, Section, StudyResult, Value, quiet
+from aeroflutter.studies.data import (
+    Progress,
+    Row,
+    Section,
+    StudyResult,
+    Tolerances,
+    Value,
+    quiet,
+    tolerance,
+)
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
 from aeroflutter.studies.solved import critical_speed, flutter_rows, vg_plot
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
@@ -23,10 +32,12 @@ __all__ = ["AgardStudy", "BeamDlmStudy", "compute_agard", "compute_beam_dlm"]
 @dataclass(frozen=True, slots=True)
 class BeamDlmStudy:
     """The beams on Euler-Bernoulli modes with the doublet lattice, p-k, on each of
-    ``boxes`` (chordwise, spanwise); the V-g plot of the last grid."""
+    ``boxes`` (chordwise, spanwise); the V-g plot of the last grid; ``tolerances``:
+    ``nastran_speed``, ``nastran_frequency`` (against the thesis's Nastran p-k)."""
 
     beams: tuple[str, ...] = ("uniform", "tapered")
     boxes: tuple[tuple[int, int], ...] = ((8, 24), (12, 36))
+    tolerances: Tolerances = ()
 
 
 _BEAMS_TEXT = (
@@ -72,6 +83,10 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
                 f", EB modes, DLM {nc} x {ns}",
                 (nastran["speed"], nastran["frequency_hz"]),
                 note="reference: thesis's Nastran DLM p-k",
+                tolerances=(
+                    tolerance(spec.tolerances, "nastran_speed"),
+                    tolerance(spec.tolerances, "nastran_frequency"),
+                ),
             )
         title = f"{beam} beam: EB modes, DLM, p-k"
         plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]"))
@@ -91,6 +106,7 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
                 None,
                 critical_speed(shifted),
                 "reference: thesis's Nastran DLM p-k",
+                tolerance=tolerance(spec.tolerances, "nastran_speed"),
             )
         )
         values = (
@@ -121,11 +137,13 @@ def _pct(value: float | None, reference: float) -> float | None:
 @dataclass(frozen=True, slots=True)
 class AgardStudy:
     """AGARD 445.6 at each experimental test point up to ``max_mach``, p-k; the V-g plot
-    and the thesis's Nastran column at ``thesis_mach`` (its tables 4.3-4.4)."""
+    and the thesis's Nastran column at ``thesis_mach`` (its tables 4.3-4.4);
+    ``tolerances``: ``experiment_speed``, ``experiment_frequency``."""
 
     max_mach: float = 0.91
     thesis_mach: float = 0.901
     boxes: tuple[int, int] = (8, 16)
+    tolerances: Tolerances = ()
 
 
 _AGARD_TEXT = (
@@ -134,7 +152,7 @@ _AGARD_TEXT = (
     "test point's Mach number and density. The thesis's tables 4.3 and 4.4 compare MSC "
     "Nastran (doublet lattice) with the wind tunnel at M = {thesis_mach:g} (its column "
     "'thesis'); aeroflutter takes the wing's modes as given (cases/builtin/agard445), so "
-    "the frequency rows and the tables' own flutter rows have no aeroflutter value: its "
+    "those tables are listed as published values, not computed here; aeroflutter's "
     "results are in the rows by Mach number. Points at M > {max_mach:g} are in the "
     "transonic dip, where linear potential flow does not hold."
 )
@@ -150,7 +168,8 @@ def _table_rows() -> list[Row]:
             exp,
             nas,
             None,
-            "reference: experiment; thesis: Nastran",
+            "published: experiment; thesis: Nastran",
+            role="published",
         )
         for i, (nas, exp) in enumerate(
             zip(t["mode_hz_nastran"], t["mode_hz_experiment"], strict=True)
@@ -167,7 +186,8 @@ def _table_rows() -> list[Row]:
                 t[f"{key}_experiment"],
                 t[f"{key}_nastran"],
                 None,
-                "reference: experiment",
+                "published: experiment; thesis: Nastran",
+                role="published",
             )
         )
     return rows
@@ -201,6 +221,10 @@ def compute_agard(spec: AgardStudy, progress: Progress = quiet) -> StudyResult:
             (float(point["flutter_speed_m_s"]), float(point["flutter_frequency_hz"])),
             nastran if at_thesis else (None, None),
             note="reference: experiment; thesis: Nastran",
+            tolerances=(
+                tolerance(spec.tolerances, "experiment_speed"),
+                tolerance(spec.tolerances, "experiment_frequency"),
+            ),
         )
         if at_thesis:
             file = f"dlm_agard445_m{mach:g}_pk.png".replace(".", "", 1)

@@ -4,6 +4,7 @@ its flutter onset, the comparison rows of it and its V-g plot, as :mod:`.data` t
 from __future__ import annotations
 
 from aeroflutter.pipeline.result import Analysis
+from aeroflutter.records.comparison import Role, Tolerance
 from aeroflutter.records.plot_data import vg_curves
 from aeroflutter.studies.data import Row, Values, VgPlot
 
@@ -30,12 +31,16 @@ def flutter_rows(
     thesis: tuple[float | None, float | None] = (None, None),
     note: str = "",
     values: Values = (),
+    tolerances: tuple[Tolerance | None, Tolerance | None] = (None, None),
+    role: Role = "reference",
+    against: str = "",
 ) -> tuple[Row, Row]:
     """The flutter speed [m/s] and frequency [Hz] rows of a solved case.
 
     ``condition`` follows each quantity (``", M = 0.5"``); ``reference`` and ``thesis``
     are the (speed, frequency) it is compared with; ``note``, filled from ``values``,
-    goes on the speed row.
+    goes on the speed row; ``tolerances`` are the (speed, frequency) rows', ``role`` and
+    ``against`` say what the reference is (:class:`~aeroflutter.records.comparison.ComparisonRow`).
     """
     speed_reference, frequency_reference = reference
     speed_thesis, frequency_thesis = thesis
@@ -47,7 +52,10 @@ def flutter_rows(
             speed_thesis,
             critical_speed(analysis),
             note,
-            values,
+            role=role,
+            against=against,
+            tolerance=tolerances[0],
+            values=values,
         ),
         Row(
             case,
@@ -55,6 +63,9 @@ def flutter_rows(
             frequency_reference,
             frequency_thesis,
             critical_frequency_hz(analysis),
+            role=role,
+            against=against,
+            tolerance=tolerances[1],
         ),
     )
 
