@@ -40,9 +40,9 @@ def _onsets(data: dict[str, Any]) -> list[str]:
         if p["hump"]:
             what += ", hump mode"
         text = (
-            f"U = {_num(p['speed'])} at {_num(p['frequency_hz'], 5)} Hz "
+            f"{what}: U = {_num(p['speed'])} at {_num(p['frequency_hz'], 5)} Hz "
             f"({_num(p['frequency'], 5)} rad/s), k = {_num(p['reduced_frequency'], 4)}, "
-            f"{_branch(data, p['branch'])} [{what}]"
+            f"{_branch(data, p['branch'])}"
         )
         after = [r for r in recoveries if r["branch"] == p["branch"] and r["speed"] > p["speed"]]
         if after:
@@ -69,7 +69,7 @@ def _divergence(data: dict[str, Any]) -> list[str]:
         line += f" = {ratio:.3f} x the flutter speed ({100 * abs(ratio - 1):.1f} % {side} it" + (
             ", below flutter: divergence comes first)" if ratio < 1 else ")"
         )
-    return [line]
+    return _wrap(line, "", "  ")
 
 
 _CHECK_HEADER = ("quantity", "aeroflutter", "reference", "rel. diff.", "tolerance", "verdict")
