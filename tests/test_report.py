@@ -304,6 +304,7 @@ def test_run_summary_wraps_warnings_and_lists_every_onset():
     data["critical"] = data["flutter"][0]
     text = run_summary(data)
     assert max(len(line) for line in text.splitlines()) <= WIDTH
-    assert "recovers at U = 20" in text and "onset: U = 30 at 1.27 Hz" in text
-    assert "below flutter: divergence comes first" in text
+    flat = " ".join(text.split())
+    assert "recovers at U = 20" in flat and "onset: U = 30 at 1.27 Hz" in flat
+    assert "below flutter: divergence comes first" in flat
     assert "no [reference]" in text and "warnings: 1" in text
