@@ -8,7 +8,7 @@ import json
 import math
 import pickle
 import tomllib
-from dataclasses import fields, is_dataclass
+from dataclasses import fields, is_dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -168,4 +168,4 @@ def test_studies_import_no_matplotlib():
 
 def test_agard_spec_defaults_match_the_plan():
     (agard,) = [s for s in load_plan().studies if isinstance(s, AgardStudy)]
-    assert agard == AgardStudy()
+    assert replace(agard, tolerances=()) == AgardStudy()  # tolerances: the plan's

@@ -208,9 +208,19 @@ def _anchor(index: int, heading: str) -> str:
     return f"s{index + 1}-{slug}"[:60]
 
 
+_NUMBER = re.compile(r"[-+±]?[0-9.e+-]*( %)?")
+
+
+def _markdown_cell(text: str) -> str:
+    """A table cell: a number (or "-") as printed, other text escaped."""
+    if not text:
+        return " "
+    return text if _NUMBER.fullmatch(text) else markdown_escape(text)
+
+
 def _markdown_table(header: tuple[str, ...], cells: list[tuple[str, ...]]) -> list[str]:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(markdown_escape(x) if x else " " for x in c) + " |" for c in cells]
+    out += ["| " + " | ".join(_markdown_cell(x) for x in c) + " |" for c in cells]
     return out
 
 
