@@ -197,7 +197,7 @@ def test_each_example_runs(index: int, tmp_path: Path) -> None:
 
 def test_the_printed_results_in_the_reference_are_those_of_a_run(tmp_path: Path) -> None:
     text = CASE_FILES.read_text()
-    printed = re.findall(r"It prints `(flutter speed [^`]+)`", text)
+    printed = re.findall(r"It prints `(critical: U = [^`]+)`", text)
     assert len(printed) == 2
     outputs = []
     for body in EXAMPLES[:1] + EXAMPLES[2:3]:
