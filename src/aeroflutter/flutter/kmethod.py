@@ -22,7 +22,7 @@ from aeroflutter.flutter.grids import KGrid
 from aeroflutter.flutter.outcome import SolverOutcome
 from aeroflutter.flutter.result import Branch, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
-from aeroflutter.flutter.tracking import branch_label, match_cost, track_branches
+from aeroflutter.flutter.tracking import branch_labels, match_cost, track_branches
 
 __all__ = ["KOptions", "eig_2x2", "k_method", "k_method_eigen", "k_method_matrices"]
 
@@ -146,14 +146,15 @@ def k_method(system: GeneralizedSystem, grid: KGrid, options: KOptions) -> Solve
     branches: list[Branch] = []
     valid = np.isfinite(speed) & np.isfinite(g) & (lam.real > 0.0)
     order0 = np.argsort(1.0 / np.sqrt(np.where(lam[0].real > 0, lam[0].real, np.inf)))
-    keep = []
-    for j in order0:  # branches listed by in-vacuo-like frequency at the highest k
+    keep = [j for j in order0 if valid[:, j].sum() >= 2]  # by frequency at the highest k
+    starts = (
+        np.stack([vec[int(np.flatnonzero(valid[:, j])[0]), :, j] for j in keep], axis=1)
+        if keep
+        else np.zeros((system.size, 0), dtype=complex)
+    )
+    labels = branch_labels(starts, system.mass, system.stiffness, system.dof_labels)
+    for j, label in zip(keep, labels, strict=True):
         ok = valid[:, j]
-        if ok.sum() < 2:
-            continue
-        keep.append(j)
-        first = int(np.flatnonzero(ok)[0])
-        label = branch_label(len(branches) + 1, vec[first, :, j], system.mass, system.dof_labels)
         branches.append(Branch(label, speed[ok, j], g[ok, j], omega[ok, j], k[ok]))
     evaluations = [0]
 

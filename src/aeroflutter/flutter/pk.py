@@ -47,7 +47,7 @@ from aeroflutter.flutter.pk_roots import (
 )
 from aeroflutter.flutter.result import Branch, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
-from aeroflutter.flutter.tracking import branch_label, track_branches
+from aeroflutter.flutter.tracking import branch_labels, track_branches
 
 __all__ = ["PKOptions", "pk_damping", "pk_method"]
 
@@ -212,9 +212,10 @@ def pk_method(system: GeneralizedSystem, grid: SpeedGrid, options: PKOptions) ->
         )
     g = pk_damping(roots, speed[:, None], b, scale)
     freq = np.abs(roots.imag)
+    labels = branch_labels(vectors[0], system.mass, system.stiffness, system.dof_labels)
     branches = tuple(
         Branch(
-            branch_label(j + 1, vectors[0, :, j], system.mass, system.dof_labels),
+            labels[j],
             speed,
             g[:, j],
             freq[:, j],

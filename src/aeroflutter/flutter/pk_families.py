@@ -115,9 +115,10 @@ def missed_families(
         p_at, vectors = state_roots(system, np.array([point.speed]), np.array([point.frequency]))
         work = work + WorkCounters(eigen_solves=1)
         nearest = int(np.argmin(np.abs(p_at[0] - 1j * point.frequency)))
-        label = branch_label(
-            first_number + len(branches), vectors[0, :, nearest], system.mass, system.dof_labels
-        ).replace("mode", "family", 1)
+        mode = branch_label(
+            vectors[0, :, nearest], system.mass, system.stiffness, system.dof_labels
+        )
+        label = f"family {first_number + len(branches)} {mode.split(' ', 2)[2]}"
         freq = np.abs(roots.imag)
         branches.append(Branch(label, u, pk_damping(roots, u, b, scale), freq, freq * b / u))
         roots_of.append(roots)

@@ -12,10 +12,18 @@ from __future__ import annotations
 from itertools import permutations
 
 import numpy as np
+import scipy.linalg
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
-__all__ = ["branch_label", "match_cost", "track_branches"]
+__all__ = [
+    "branch_label",
+    "branch_labels",
+    "in_vacuo_modes",
+    "match_cost",
+    "modal_participation",
+    "track_branches",
+]
 
 _BRUTE_FORCE_MAX = 6  # all n! assignments at once up to n = 6 (720 permutations)
 _CHUNK_ENTRIES = 4_000_000  # entries of the gathered cost temporary per chunk (32 MB)
@@ -118,16 +126,71 @@ def _compose(step: NDArray[np.intp], n: int) -> NDArray[np.intp]:
     return np.vstack([np.arange(n)[None, :], prefix])
 
 
+def in_vacuo_modes(
+    mass: NDArray[np.float64], stiffness: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """In-vacuo eigenvalues omega^2 (ascending) and mass-normalised mode shapes (columns)."""
+    return scipy.linalg.eigh(stiffness, mass)  # type: ignore[no-any-return]
+
+
+def modal_participation(
+    vectors: NDArray[np.complex128], mass: NDArray[np.float64], stiffness: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Share of each in-vacuo mode i in each vector j, shape (n_modes, n_vectors).
+
+    ``|phi_i^T M v_j|^2 / (v_j^H M v_j)`` with mass-normalised ``phi_i`` in ascending
+    frequency order; each column sums to 1.
+    """
+    v = np.asarray(vectors, dtype=complex).reshape(mass.shape[0], -1)
+    _, phi = in_vacuo_modes(mass, stiffness)
+    projection = phi.T @ mass @ v
+    norm = np.real(np.einsum("ai,ab,bi->i", v.conj(), mass, v))
+    return np.asarray(np.abs(projection) ** 2 / np.where(norm > 0, norm, 1.0), dtype=float)
+
+
+def _mode_name(
+    number: int, phi: NDArray[np.float64], mass: NDArray[np.float64], dofs: tuple[str, ...]
+) -> str:
+    share = phi**2 * np.diag(mass)
+    return f"mode {number} ({dofs[int(np.argmax(share))]})"
+
+
+def branch_labels(
+    vectors: NDArray[np.complex128],
+    mass: NDArray[np.float64],
+    stiffness: NDArray[np.float64],
+    dof_labels: tuple[str, ...],
+) -> tuple[str, ...]:
+    """``"mode 2 (alpha)"`` for each branch: the in-vacuo mode it starts from.
+
+    ``vectors`` (dof, n_branches) are the branches' eigenvectors where they start (the
+    lowest speed of the sweep). Each branch is given the in-vacuo mode with the largest
+    modal participation (:func:`modal_participation`), one mode per branch where there
+    are no more branches than modes (the assignment of largest total participation).
+    Modes are numbered by in-vacuo frequency, the parenthesis names the generalized
+    coordinate with the largest share ``phi_i^2 M_ii`` of that in-vacuo mode, so that
+    every method names a physical mode the same way.
+    """
+    share = modal_participation(vectors, mass, stiffness)
+    n_modes, n_branches = share.shape
+    _, phi = in_vacuo_modes(mass, stiffness)
+    if n_branches <= n_modes:
+        rows, cols = linear_sum_assignment(-share)
+        mode = np.empty(n_branches, dtype=int)
+        mode[cols] = rows
+    else:
+        mode = np.argmax(share, axis=0)
+    return tuple(_mode_name(int(i) + 1, phi[:, i], mass, dof_labels) for i in mode)
+
+
 def branch_label(
-    number: int,
     vector: NDArray[np.complex128],
-    weight: NDArray[np.float64],
+    mass: NDArray[np.float64],
+    stiffness: NDArray[np.float64],
     dof_labels: tuple[str, ...],
 ) -> str:
-    """``"mode 2 (alpha)"``: the branch number and its dominant generalized coordinate.
-
-    The dominant coordinate holds the largest share ``|v_i|^2 W_ii`` of the eigenvector at
-    the start of the branch.
-    """
-    share = np.abs(vector) ** 2 * np.diag(weight)
-    return f"mode {number} ({dof_labels[int(np.argmax(share))]})"
+    """The :func:`branch_labels` name of one branch alone (its largest participation)."""
+    share = modal_participation(vector, mass, stiffness)[:, 0]
+    _, phi = in_vacuo_modes(mass, stiffness)
+    i = int(np.argmax(share))
+    return _mode_name(i + 1, phi[:, i], mass, dof_labels)

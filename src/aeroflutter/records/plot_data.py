@@ -7,11 +7,30 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aeroflutter.flutter.determinant import characteristic_coefficients
 from aeroflutter.flutter.grids import KGrid, SpeedGrid
+from aeroflutter.flutter.kmethod import k_method_matrices
 from aeroflutter.flutter.result import FlutterResult
+from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.structure.modes import Modes
 
-__all__ = ["Curve", "ModeCurve", "ModeShapes", "Onset", "VgCurves", "mode_shapes", "vg_curves"]
+__all__ = [
+    "Curve",
+    "DeterminantMap",
+    "ModeCurve",
+    "ModeShapes",
+    "Onset",
+    "ReferencePoints",
+    "Stretch",
+    "VgCurves",
+    "determinant_map",
+    "mode_shapes",
+    "speed_unit",
+    "vg_curves",
+]
+
+APERIODIC_FREQUENCY = 1e-6  # f / (largest branch frequency) below which a root is real
+SPEED_SPAN = 2.5  # a k-method speed axis ends at this multiple of the highest onset
 
 Floats = tuple[float, ...]
 
@@ -21,13 +40,27 @@ def _floats(values: object) -> Floats:
 
 
 @dataclass(frozen=True, slots=True)
+class Stretch:
+    """Samples ``start:stop`` of a curve, all oscillatory or all aperiodic (real roots)."""
+
+    start: int
+    stop: int
+    aperiodic: bool
+
+
+@dataclass(frozen=True, slots=True)
 class Curve:
-    """One branch of a V-g / V-f plot, in sweep order (frequency in Hz)."""
+    """One branch of a V-g / V-f plot, in sweep order (frequency in Hz).
+
+    ``stretches`` split it where it changes between oscillatory and aperiodic (frequency
+    0: a real root), so that no line joins the two.
+    """
 
     label: str
     speed: Floats
     damping: Floats
     frequency_hz: Floats
+    stretches: tuple[Stretch, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -40,11 +73,41 @@ class Onset:
 
 
 @dataclass(frozen=True, slots=True)
+class ReferencePoints:
+    """Published points drawn over the curves (e.g. the thesis's Nastran p-k table)."""
+
+    label: str
+    speed: Floats
+    damping: Floats
+    frequency_hz: Floats
+
+
+@dataclass(frozen=True, slots=True)
+class DeterminantMap:
+    """The flutter determinant D(X, k), X = 1/omega^2 = (b_ref / (k U))^2, on a (k, U) grid.
+
+    ``real`` and ``imag`` (n_k, n_U) are Re D / |D| and Im D / |D| (the signs, smoothly:
+    their zero contours are those of D); ``points`` the flutter points (U, k) found.
+    """
+
+    speed: Floats
+    reduced_frequency: Floats
+    real: tuple[Floats, ...]
+    imag: tuple[Floats, ...]
+    points: tuple[tuple[float, float], ...]
+
+
+@dataclass(frozen=True, slots=True)
 class VgCurves:
     """Everything a V-g / V-f plot draws.
 
-    ``speed_limits`` is the speed axis: the swept range of a speed grid, the branches'
-    own speed range for a reduced-frequency grid, None where there are no branches.
+    ``speed_limits`` is the speed axis: the swept range of a speed grid; for a
+    reduced-frequency grid the branches' own range, cut at ``SPEED_SPAN`` times the
+    highest onset (k-method branches at low k run to huge speeds); None where there are
+    no branches. ``damping_limits`` and ``frequency_limits`` hold the branches inside
+    that window (robust: the 1 % tails left out). ``speed_unit`` is the speed's unit
+    ("m/s"; "" where the label is dimensionless), ``reference`` published points to
+    overlay, ``determinant`` the map of a determinant-method solution.
     """
 
     method: str
@@ -52,6 +115,34 @@ class VgCurves:
     onsets: tuple[Onset, ...]
     divergence_speed: float | None
     speed_limits: tuple[float, float] | None
+    damping_limits: tuple[float, float] | None = None
+    frequency_limits: tuple[float, float] | None = None
+    speed_unit: str = ""
+    reference: tuple[ReferencePoints, ...] = ()
+    determinant: DeterminantMap | None = None
+
+    def speed_text(self, value: float, name: str = "U") -> str:
+        """``"U = 161.8 ft/s"``."""
+        return f"{name} = {value:.4g}{' ' + self.speed_unit if self.speed_unit else ''}"
+
+
+def speed_unit(label: str) -> str:
+    """The unit in a speed label: ``"U [m/s]"`` -> ``"m/s"``; ``"U / (b omega_h)"`` ->
+    ``"b omega_h"`` (the speed is a multiple of it)."""
+    if "[" in label and "]" in label:
+        return label[label.index("[") + 1 : label.rindex("]")].strip()
+    if "/" in label:
+        return label.split("/", 1)[1].strip().strip("()").strip()
+    return ""
+
+
+def _stretches(frequency: np.ndarray, scale: float) -> tuple[Stretch, ...]:
+    if frequency.size == 0:
+        return ()
+    real = frequency <= APERIODIC_FREQUENCY * scale
+    cuts = np.flatnonzero(real[1:] != real[:-1]) + 1
+    edges = [0, *cuts.tolist(), frequency.size]
+    return tuple(Stretch(a, b, bool(real[a])) for a, b in zip(edges[:-1], edges[1:], strict=True))
 
 
 def _speed_limits(result: FlutterResult) -> tuple[float, float] | None:
@@ -62,23 +153,122 @@ def _speed_limits(result: FlutterResult) -> tuple[float, float] | None:
         u = np.concatenate([np.asarray(br.speed, dtype=float) for br in result.branches])
         u = u[np.isfinite(u)]
         if u.size and u.max() > u.min():
-            return float(u.min()), float(u.max())
+            hi = float(u.max())
+            marks = [p.speed for p in result.onsets]
+            if result.divergence_speed is not None:
+                marks.append(float(result.divergence_speed))
+            if marks:
+                hi = min(hi, SPEED_SPAN * max(marks))
+            return float(u.min()), hi
     return None
 
 
-def vg_curves(result: FlutterResult) -> VgCurves:
-    """The plot data of a flutter result (its axis limits from ``result.grid``)."""
+def _robust_limits(
+    values: np.ndarray, floor: tuple[float, float], include: tuple[float, ...] = ()
+) -> tuple[float, float] | None:
+    v = values[np.isfinite(values)]
+    if v.size == 0:
+        return None
+    lo, hi = np.percentile(v, [1, 99])
+    lo, hi = min(lo, floor[0], *include), max(hi, floor[1], *include)
+    pad = 0.08 * max(hi - lo, 1e-3)
+    return float(lo - pad), float(hi + pad)
+
+
+def vg_curves(
+    result: FlutterResult,
+    *,
+    unit: str = "",
+    reference: tuple[ReferencePoints, ...] = (),
+    determinant: DeterminantMap | None = None,
+) -> VgCurves:
+    """The plot data of a flutter result (its axis limits from ``result.grid`` and the
+    branches inside it)."""
+    scale = max(
+        (float(np.nanmax(br.frequency_hz)) for br in result.branches if len(br.frequency_hz)),
+        default=1.0,
+    )
+    branches = tuple(
+        Curve(
+            br.label,
+            _floats(br.speed),
+            _floats(br.damping),
+            _floats(br.frequency_hz),
+            _stretches(np.asarray(br.frequency_hz, dtype=float), scale),
+        )
+        for br in result.branches
+    )
+    limits = _speed_limits(result)
+    g_lim = f_lim = None
+    if branches:
+        u = np.concatenate([np.asarray(c.speed) for c in branches])
+        g = np.concatenate([np.asarray(c.damping) for c in branches])
+        f = np.concatenate([np.asarray(c.frequency_hz) for c in branches])
+        inside = np.ones(u.shape, bool) if limits is None else (u >= limits[0]) & (u <= limits[1])
+        onset_f = tuple(float(p.frequency_hz) for p in result.onsets)
+        g_lim = _robust_limits(g[inside], (-0.05, 0.05))
+        f_lim = _robust_limits(f[inside], (0.0, 0.0), onset_f)
     return VgCurves(
         method=result.method,
-        branches=tuple(
-            Curve(br.label, _floats(br.speed), _floats(br.damping), _floats(br.frequency_hz))
-            for br in result.branches
-        ),
+        branches=branches,
         onsets=tuple(Onset(float(p.speed), float(p.frequency_hz), p.hump) for p in result.onsets),
         divergence_speed=None
         if result.divergence_speed is None
         else float(result.divergence_speed),
-        speed_limits=_speed_limits(result),
+        speed_limits=limits,
+        damping_limits=g_lim,
+        frequency_limits=f_lim,
+        speed_unit=unit,
+        reference=reference,
+        determinant=determinant,
+    )
+
+
+def determinant_map(
+    system: GeneralizedSystem,
+    result: FlutterResult,
+    *,
+    count: int = 200,
+    speed_max: float | None = None,
+) -> DeterminantMap:
+    """Re D and Im D of the flutter determinant on a ``count`` x ``count`` (k, U) grid.
+
+    k spans the result's reduced-frequency grid (geometric), U runs from 0 to
+    ``speed_max`` (default: twice the highest flutter point, else the speed of the
+    highest in-vacuo frequency at the lowest k). One batched Faddeev-LeVerrier expansion
+    over the k values, then the polynomial in X at every U: no eigen-solve.
+    """
+    grid = result.grid
+    if not isinstance(grid, KGrid):
+        raise ValueError("the determinant map needs a reduced-frequency grid")
+    b = system.reference_semi_chord
+    kg = np.asarray(grid.reduced_frequency, dtype=float)
+    k = np.geomspace(float(kg.min()), float(kg.max()), count)
+    if speed_max is None:
+        found = [p.speed for p in result.flutter_points]
+        speed_max = (
+            2.0 * max(found)
+            if found
+            else float(system.natural_frequencies.max()) * b / float(k.min())
+        )
+    u = np.linspace(speed_max / count, speed_max, count)
+    coeffs = characteristic_coefficients(k_method_matrices(system, k))  # (n_k, n + 1)
+    x = (b / (k[:, None] * u[None, :])) ** 2  # (n_k, n_U)
+    n = coeffs.shape[1] - 1
+    # D / (X + s)^n with s a scale of X: same signs, no overflow
+    s = float(np.median(x))
+    t = x / (x + s)
+    d = np.zeros(x.shape, dtype=complex)
+    for p in range(n + 1):  # Horner in t-scaled form: sum c_p X^(n-p) / (X + s)^n
+        d += coeffs[:, p, None] * t ** (n - p) * (s / (x + s)) ** p / s**p
+    mag = np.abs(d)
+    mag = np.where(mag > 0, mag, 1.0)
+    return DeterminantMap(
+        speed=_floats(u),
+        reduced_frequency=_floats(k),
+        real=tuple(_floats(row) for row in d.real / mag),
+        imag=tuple(_floats(row) for row in d.imag / mag),
+        points=tuple((float(p.speed), float(p.reduced_frequency)) for p in result.flutter_points),
     )
 
 
@@ -95,11 +285,12 @@ class ModeCurve:
 
 @dataclass(frozen=True, slots=True)
 class ModeShapes:
-    """The modes of a mode-shape plot on their span stations ``y``."""
+    """The modes of a mode-shape plot on their span stations ``y`` (``length_unit``)."""
 
     method: str
     y: Floats
     modes: tuple[ModeCurve, ...]
+    length_unit: str = "m"
 
 
 def mode_shapes(modes: Modes) -> ModeShapes:

@@ -16,7 +16,12 @@ from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.polyfit import polynomial_modes
 from aeroflutter.studies.data import Progress, Row, Section, StudyResult, quiet
 from aeroflutter.studies.references import builtin_toml, nastran_pk
-from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, vg_plot
+from aeroflutter.studies.solved import (
+    critical_frequency_hz,
+    critical_speed,
+    nastran_points,
+    vg_plot,
+)
 from aeroflutter.studies.thesis_wings import beam_case_data
 
 __all__ = [
@@ -158,7 +163,11 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
                 )
                 if method == spec.plot_method:
                     file = f"chapter4_{beam}_{method}_pk.png"
-                    plots.append(vg_plot(run, file, f"{beam} beam: EB modes, p-k", "U [m/s]"))
+                    table = builtin_toml("thesis_chapter4_nastran.toml")[beam]
+                    title = f"{beam} beam: EB modes, p-k"
+                    plots.append(
+                        vg_plot(run, file, title, "U [m/s]", reference=nastran_points(table))
+                    )
     eb = parse_case(beam_case_data(beam, "euler-bernoulli"))
     route_notes = dict(spec.route_notes)
     printed = builtin_toml("thesis_chapter4_modes.toml")[beam]

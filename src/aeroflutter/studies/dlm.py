@@ -14,7 +14,7 @@ from aeroflutter.pipeline.run import analysis_of
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.studies.data import Progress, Row, Section, StudyResult, Value, quiet
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
-from aeroflutter.studies.solved import critical_speed, flutter_rows, vg_plot
+from aeroflutter.studies.solved import critical_speed, flutter_rows, nastran_points, vg_plot
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
 
 __all__ = ["AgardStudy", "BeamDlmStudy", "compute_agard", "compute_beam_dlm"]
@@ -74,7 +74,9 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
                 note="reference: thesis's Nastran DLM p-k",
             )
         title = f"{beam} beam: EB modes, DLM, p-k"
-        plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]"))
+        table = builtin_toml("thesis_chapter4_nastran.toml")[beam]
+        points = nastran_points(table)
+        plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]", reference=points))
     values: tuple[tuple[str, Value], ...] = ()
     if "uniform" in spec.beams:
         nc, ns = spec.boxes[0]

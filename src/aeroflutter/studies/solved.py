@@ -4,10 +4,21 @@ its flutter onset, the comparison rows of it and its V-g plot, as :mod:`.data` t
 from __future__ import annotations
 
 from aeroflutter.pipeline.result import Analysis
-from aeroflutter.records.plot_data import vg_curves
+from aeroflutter.records.plot_data import (
+    ReferencePoints,
+    determinant_map,
+    speed_unit,
+    vg_curves,
+)
 from aeroflutter.studies.data import Row, Values, VgPlot
 
-__all__ = ["critical_frequency_hz", "critical_speed", "flutter_rows", "vg_plot"]
+__all__ = [
+    "critical_frequency_hz",
+    "critical_speed",
+    "flutter_rows",
+    "nastran_points",
+    "vg_plot",
+]
 
 
 def critical_speed(analysis: Analysis) -> float | None:
@@ -59,6 +70,38 @@ def flutter_rows(
     )
 
 
-def vg_plot(analysis: Analysis, file: str, title: str, speed_label: str) -> VgPlot:
-    """The V-g / V-f plot of a solved case."""
-    return VgPlot(file, title, speed_label, vg_curves(analysis.result))
+def vg_plot(
+    analysis: Analysis,
+    file: str,
+    title: str,
+    speed_label: str,
+    *,
+    unit: str | None = None,
+    reference: tuple[ReferencePoints, ...] = (),
+) -> VgPlot:
+    """The V-g / V-f plot of a solved case; ``unit`` (default: from ``speed_label``) goes
+    into the annotations, ``reference`` is drawn over the curves. A determinant-method
+    result carries the map of Re D and Im D it solved instead of branches."""
+    result = analysis.result
+    determinant = (
+        determinant_map(analysis.system, result) if result.method == "determinant" else None
+    )
+    curves = vg_curves(
+        result,
+        unit=speed_unit(speed_label) if unit is None else unit,
+        reference=reference,
+        determinant=determinant,
+    )
+    return VgPlot(file, title, speed_label, curves)
+
+
+def nastran_points(table: dict) -> tuple[ReferencePoints, ...]:
+    """The thesis's Nastran p-k table (velocity, damping, frequency_hz) as plot points."""
+    return (
+        ReferencePoints(
+            "thesis's Nastran p-k",
+            tuple(float(v) for v in table["velocity"]),
+            tuple(float(v) for v in table["damping"]),
+            tuple(float(v) for v in table["frequency_hz"]),
+        ),
+    )
