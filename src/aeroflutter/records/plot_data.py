@@ -7,11 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aeroflutter.flutter.determinant import characteristic_coefficients
 from aeroflutter.flutter.grids import KGrid, SpeedGrid
-from aeroflutter.flutter.kmethod import k_method_matrices
 from aeroflutter.flutter.result import FlutterResult
-from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.structure.modes import Modes
 
 __all__ = [
@@ -23,7 +20,6 @@ __all__ = [
     "ReferencePoints",
     "Stretch",
     "VgCurves",
-    "determinant_map",
     "mode_shapes",
     "speed_unit",
     "vg_curves",
@@ -86,8 +82,9 @@ class ReferencePoints:
 class DeterminantMap:
     """The flutter determinant D(X, k), X = 1/omega^2 = (b_ref / (k U))^2, on a (k, U) grid.
 
-    ``real`` and ``imag`` (n_k, n_U) are Re D / |D| and Im D / |D| (the signs, smoothly:
-    their zero contours are those of D); ``points`` the flutter points (U, k) found.
+    ``real`` and ``imag`` (n_k, n_U) are Re D and Im D divided by (X + s)^n and by their
+    largest modulus at each k (positive scales: their zero contours are those of D);
+    ``points`` the flutter points (U, k) found.
     """
 
     speed: Floats
@@ -221,54 +218,6 @@ def vg_curves(
         speed_unit=unit,
         reference=reference,
         determinant=determinant,
-    )
-
-
-def determinant_map(
-    system: GeneralizedSystem,
-    result: FlutterResult,
-    *,
-    count: int = 200,
-    speed_max: float | None = None,
-) -> DeterminantMap:
-    """Re D and Im D of the flutter determinant on a ``count`` x ``count`` (k, U) grid.
-
-    k spans the result's reduced-frequency grid (geometric), U runs from 0 to
-    ``speed_max`` (default: twice the highest flutter point, else the speed of the
-    highest in-vacuo frequency at the lowest k). One batched Faddeev-LeVerrier expansion
-    over the k values, then the polynomial in X at every U: no eigen-solve.
-    """
-    grid = result.grid
-    if not isinstance(grid, KGrid):
-        raise ValueError("the determinant map needs a reduced-frequency grid")
-    b = system.reference_semi_chord
-    kg = np.asarray(grid.reduced_frequency, dtype=float)
-    k = np.geomspace(float(kg.min()), float(kg.max()), count)
-    if speed_max is None:
-        found = [p.speed for p in result.flutter_points]
-        speed_max = (
-            2.0 * max(found)
-            if found
-            else float(system.natural_frequencies.max()) * b / float(k.min())
-        )
-    u = np.linspace(speed_max / count, speed_max, count)
-    coeffs = characteristic_coefficients(k_method_matrices(system, k))  # (n_k, n + 1)
-    x = (b / (k[:, None] * u[None, :])) ** 2  # (n_k, n_U)
-    n = coeffs.shape[1] - 1
-    # D / (X + s)^n with s a scale of X: same signs, no overflow
-    s = float(np.median(x))
-    t = x / (x + s)
-    d = np.zeros(x.shape, dtype=complex)
-    for p in range(n + 1):  # Horner in t-scaled form: sum c_p X^(n-p) / (X + s)^n
-        d += coeffs[:, p, None] * t ** (n - p) * (s / (x + s)) ** p / s**p
-    mag = np.abs(d)
-    mag = np.where(mag > 0, mag, 1.0)
-    return DeterminantMap(
-        speed=_floats(u),
-        reduced_frequency=_floats(k),
-        real=tuple(_floats(row) for row in d.real / mag),
-        imag=tuple(_floats(row) for row in d.imag / mag),
-        points=tuple((float(p.speed), float(p.reduced_frequency)) for p in result.flutter_points),
     )
 
 

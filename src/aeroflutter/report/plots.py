@@ -30,7 +30,8 @@ def plot_vg_vf(
 
     One colour and legend entry per branch (solid where it oscillates, dotted where it is
     aperiodic, with no line between the two), the zero-damping line, each flutter onset
-    marked and labelled in free space with its speed (and unit) and frequency, published
+    marked and labelled in the legend below the axes with its speed (and unit) and
+    frequency, published
     reference points as black markers. The axes hold the branches inside the swept
     window (:func:`~aeroflutter.records.plot_data.vg_curves`). A determinant-method result
     with its map (``VgCurves.determinant``) is drawn as the zero contours of Re D and
@@ -42,6 +43,56 @@ def plot_vg_vf(
         return plot_determinant(data, path, title=title, speed_label=speed_label)
     fig = Figure(figsize=(7.5, 7.5))
     ax_g, ax_f = fig.subplots(2, 1, sharex=True)
+    _draw_branches(ax_g, ax_f, data)
+    for ref in data.reference:
+        ax_g.plot(ref.speed, ref.damping, "kx", ms=6, mew=1.3, label=ref.label, zorder=4)
+        ax_f.plot(ref.speed, ref.frequency_hz, "kx", ms=6, mew=1.3, zorder=4)
+    ax_g.axhline(0.0, color="k", lw=0.8, ls="--")
+    if data.speed_limits is not None:
+        ax_f.set_xlim(*data.speed_limits)
+    if damping_limits is not None:
+        ax_g.set_ylim(*damping_limits)
+    elif data.damping_limits is not None:
+        ax_g.set_ylim(*_with_references(data.damping_limits, data, "damping"))
+    if data.frequency_limits is not None:
+        ax_f.set_ylim(*_with_references(data.frequency_limits, data, "frequency_hz"))
+    for p in data.onsets:  # labelled in the legend, below the axes: never on a curve
+        tag = (
+            f"flutter{' (hump)' if p.hump else ''}: "
+            f"{data.speed_text(p.speed)}, f = {p.frequency_hz:.4g} Hz"
+        )
+        ax_g.plot(p.speed, 0.0, "o", color="crimson", ms=7, zorder=5, label=tag)
+        ax_f.plot(p.speed, p.frequency_hz, "o", color="crimson", ms=7, zorder=5)
+    if data.divergence_speed is not None:  # in the legend; the line where it is in range
+        ud = data.divergence_speed
+        lim = data.speed_limits
+        inside = lim is None or lim[0] <= ud <= lim[1]
+        tag = f"divergence {data.speed_text(ud)}{'' if inside else ' (beyond the axis)'}"
+        ax_g.plot([], [], color="grey", lw=0.8, ls=":", label=tag)
+        if inside:
+            ax_g.axvline(ud, color="grey", lw=0.8, ls=":")
+            ax_f.axvline(ud, color="grey", lw=0.8, ls=":")
+    ax_g.set_ylabel("damping g")
+    ax_f.set_ylabel("frequency f [Hz]")
+    ax_f.set_xlabel(speed_label)
+    ax_g.set_title(title or f"{data.method} method", parse_math=False)  # user text, verbatim
+    for ax in (ax_g, ax_f):
+        ax.grid(True, alpha=0.3)
+    if ax_g.get_legend_handles_labels()[1]:
+        fig.legend(
+            *ax_g.get_legend_handles_labels(),
+            loc="lower center",
+            ncol=2,
+            fontsize=8,
+            frameon=False,
+        )
+    rows = (len(ax_g.get_legend_handles_labels()[1]) + 1) // 2
+    save_figure(fig, path, rect=(0.0, 0.035 * rows + 0.01, 1.0, 1.0))
+    return path
+
+
+def _draw_branches(ax_g: Axes, ax_f: Axes, data: VgCurves) -> None:
+    """Each branch solid where it oscillates, dotted where it is aperiodic, unjoined."""
     colours = colormaps["tab10"]
     aperiodic_drawn = False
     for j, br in enumerate(data.branches):
@@ -61,56 +112,6 @@ def plot_vg_vf(
             ax_g.plot([], [], color=c, label=br.label)
     if aperiodic_drawn:
         ax_g.plot([], [], color="0.3", ls=":", lw=1.8, label="aperiodic (real root)")
-    for ref in data.reference:
-        ax_g.plot(ref.speed, ref.damping, "kx", ms=6, mew=1.3, label=ref.label, zorder=4)
-        ax_f.plot(ref.speed, ref.frequency_hz, "kx", ms=6, mew=1.3, zorder=4)
-    ax_g.axhline(0.0, color="k", lw=0.8, ls="--")
-    if data.speed_limits is not None:
-        ax_f.set_xlim(*data.speed_limits)
-    if damping_limits is not None:
-        ax_g.set_ylim(*damping_limits)
-    elif data.damping_limits is not None:
-        ax_g.set_ylim(*_with_references(data.damping_limits, data, "damping"))
-    if data.frequency_limits is not None:
-        ax_f.set_ylim(*_with_references(data.frequency_limits, data, "frequency_hz"))
-    for n, p in enumerate(data.onsets):
-        ax_g.plot(p.speed, 0.0, "o", color="crimson", ms=7, zorder=5)
-        ax_f.plot(p.speed, p.frequency_hz, "o", color="crimson", ms=7, zorder=5)
-        tag = (
-            f"flutter{' (hump)' if p.hump else ''}: "
-            f"{data.speed_text(p.speed)}, f = {p.frequency_hz:.4g} Hz"
-        )
-        _annotate_free(ax_g, tag, (p.speed, 0.0), n, "crimson")
-    if data.divergence_speed is not None:
-        ax_g.axvline(data.divergence_speed, color="grey", lw=0.8, ls=":")
-        ax_f.axvline(data.divergence_speed, color="grey", lw=0.8, ls=":")
-        ax_f.annotate(
-            f"divergence {data.speed_text(data.divergence_speed)}",
-            (data.divergence_speed, 1.0),
-            xycoords=("data", "axes fraction"),
-            textcoords="offset points",
-            xytext=(3, -10),
-            fontsize=8,
-            color="grey",
-            va="top",
-        )
-    ax_g.set_ylabel("damping g")
-    ax_f.set_ylabel("frequency f [Hz]")
-    ax_f.set_xlabel(speed_label)
-    ax_g.set_title(title or f"{data.method} method", parse_math=False)  # user text, verbatim
-    for ax in (ax_g, ax_f):
-        ax.grid(True, alpha=0.3)
-    if data.branches:
-        fig.legend(
-            *ax_g.get_legend_handles_labels(),
-            loc="lower center",
-            ncol=3,
-            fontsize=8,
-            frameon=False,
-        )
-    rows = (len(ax_g.get_legend_handles_labels()[1]) + 2) // 3
-    save_figure(fig, path, rect=(0.0, 0.035 * rows + 0.01, 1.0, 1.0))
-    return path
 
 
 def _with_references(
@@ -127,26 +128,6 @@ def _with_references(
             pad = 0.05 * (hi - lo)
             lo, hi = min(lo, float(v.min()) - pad), max(hi, float(v.max()) + pad)
     return lo, hi
-
-
-def _annotate_free(ax: Axes, text: str, xy: tuple[float, float], n: int, colour: str) -> None:
-    """Label ``xy`` with an arrow from the emptier upper corner of ``ax`` (n-th label
-    one line lower), so that the text does not sit on a curve."""
-    x0, x1 = ax.get_xlim()
-    left = (xy[0] - x0) > 0.5 * (x1 - x0)  # the point is right of centre: text on the left
-    ax.annotate(
-        text,
-        xy,
-        xytext=(0.02 if left else 0.98, 0.96 - 0.09 * n),
-        textcoords="axes fraction",
-        ha="left" if left else "right",
-        va="top",
-        fontsize=8,
-        color=colour,
-        bbox={"boxstyle": "round,pad=0.25", "fc": "white", "ec": colour, "alpha": 0.9},
-        arrowprops={"arrowstyle": "->", "color": colour, "lw": 0.8},
-        zorder=6,
-    )
 
 
 def plot_determinant(
@@ -176,17 +157,9 @@ def plot_determinant(
     ax.set_yscale("log")
     ax.set_xlim(0.0, float(u.max()))
     ax.set_ylim(float(k.min()), float(k.max()))
-    for n, (us, ks) in enumerate(dm.points):
-        ax.plot(
-            us,
-            ks,
-            "o",
-            color="crimson",
-            ms=7,
-            zorder=5,
-            label="flutter (both zero)" if n == 0 else None,
-        )
-        _annotate_free(ax, f"flutter: {data.speed_text(us)}, k = {ks:.4g}", (us, ks), n, "crimson")
+    for us, ks in dm.points:
+        tag = f"flutter: {data.speed_text(us)}, k = {ks:.4g}"
+        ax.plot(us, ks, "o", color="crimson", ms=7, zorder=5, label=tag)
     ax.set_xlabel(speed_label)
     ax.set_ylabel("reduced frequency k = omega b / U")
     ax.set_title(
@@ -194,8 +167,11 @@ def plot_determinant(
         parse_math=False,
     )
     ax.grid(True, alpha=0.3, which="both")
-    ax.legend(fontsize=8, loc="lower right", framealpha=0.9)
-    save_figure(fig, path)
+    fig.legend(
+        *ax.get_legend_handles_labels(), loc="lower center", ncol=2, fontsize=8, frameon=False
+    )
+    rows = (len(ax.get_legend_handles_labels()[1]) + 1) // 2
+    save_figure(fig, path, rect=(0.0, 0.04 * rows + 0.01, 1.0, 1.0))
     return path
 
 

@@ -4,12 +4,8 @@ its flutter onset, the comparison rows of it and its V-g plot, as :mod:`.data` t
 from __future__ import annotations
 
 from aeroflutter.pipeline.result import Analysis
-from aeroflutter.records.plot_data import (
-    ReferencePoints,
-    determinant_map,
-    speed_unit,
-    vg_curves,
-)
+from aeroflutter.records.determinant_map import determinant_map
+from aeroflutter.records.plot_data import ReferencePoints, speed_unit, vg_curves
 from aeroflutter.studies.data import Row, Values, VgPlot
 
 __all__ = [
