@@ -102,11 +102,11 @@ def _draw_branches(ax_g: Axes, ax_f: Axes, data: VgCurves) -> None:
         labelled = False
         for st in stretches:
             sl = slice(st.start, st.stop)
-            style = {"ls": ":", "lw": 1.8} if st.aperiodic else {"ls": "-", "lw": 1.5}
+            ls, lw = (":", 1.8) if st.aperiodic else ("-", 1.5)
             label = None if labelled or st.aperiodic else br.label
             labelled = labelled or label is not None
-            ax_g.plot(u[sl], g[sl], color=c, label=label, **style)
-            ax_f.plot(u[sl], f[sl], color=c, **style)
+            ax_g.plot(u[sl], g[sl], color=c, label=label, ls=ls, lw=lw)
+            ax_f.plot(u[sl], f[sl], color=c, ls=ls, lw=lw)
             aperiodic_drawn = aperiodic_drawn or st.aperiodic
         if not labelled:
             ax_g.plot([], [], color=c, label=br.label)
