@@ -214,8 +214,10 @@ def plot_study_map(
     for i in range(cells.shape[0]):
         for j in range(cells.shape[1]):
             text = "none" if not np.isfinite(cells[i, j]) else f"{cells[i, j]:.1f}"
-            ax.text(j, i, text, ha="center", va="center", color="w", fontsize=10)
-    fig.colorbar(image, ax=ax)
+            shade = image.cmap(image.norm(cells[i, j])) if np.isfinite(cells[i, j]) else (0,) * 3
+            light = 0.299 * shade[0] + 0.587 * shade[1] + 0.114 * shade[2] > 0.55
+            ax.text(j, i, text, ha="center", va="center", color="k" if light else "w", fontsize=10)
+    fig.colorbar(image, ax=ax).set_label(title, fontsize=8)  # the title names value and unit
     ax.set_title(title, parse_math=False)
     save_figure(fig, path)
     return path
