@@ -87,7 +87,7 @@ def plot_vg_vf(
             frameon=False,
         )
     rows = (len(ax_g.get_legend_handles_labels()[1]) + 1) // 2
-    save_figure(fig, path, rect=(0.0, 0.035 * rows + 0.01, 1.0, 1.0))
+    save_figure(fig, path, rect=(0.0, min(0.035 * rows + 0.01, 0.4), 1.0, 1.0))
     return path
 
 
@@ -171,7 +171,7 @@ def plot_determinant(
         *ax.get_legend_handles_labels(), loc="lower center", ncol=2, fontsize=8, frameon=False
     )
     rows = (len(ax.get_legend_handles_labels()[1]) + 1) // 2
-    save_figure(fig, path, rect=(0.0, 0.04 * rows + 0.01, 1.0, 1.0))
+    save_figure(fig, path, rect=(0.0, min(0.04 * rows + 0.01, 0.4), 1.0, 1.0))
     return path
 
 
@@ -187,6 +187,8 @@ def save_figure(
     on the terminal."""
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="Glyph .* missing from", category=UserWarning)
+        # a crowded figure keeps matplotlib's default layout rather than warn on the terminal
+        warnings.filterwarnings("ignore", message="Tight layout not applied", category=UserWarning)
         fig.tight_layout(rect=rect)
         fig.savefig(path, dpi=dpi)
 
