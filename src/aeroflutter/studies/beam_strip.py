@@ -24,7 +24,12 @@ from aeroflutter.studies.data import (
     tolerance,
 )
 from aeroflutter.studies.references import builtin_toml, nastran_pk
-from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, vg_plot
+from aeroflutter.studies.solved import (
+    critical_frequency_hz,
+    critical_speed,
+    nastran_points,
+    vg_plot,
+)
 from aeroflutter.studies.thesis_wings import beam_case_data
 
 __all__ = [
@@ -187,7 +192,11 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
                 )
                 if method == spec.plot_method:
                     file = f"chapter4_{beam}_{method}_pk.png"
-                    plots.append(vg_plot(run, file, f"{beam} beam: EB modes, p-k", "U [m/s]"))
+                    table = builtin_toml("thesis_chapter4_nastran.toml")[beam]
+                    title = f"{beam} beam: EB modes, p-k"
+                    plots.append(
+                        vg_plot(run, file, title, "U [m/s]", reference=nastran_points(table))
+                    )
         for solver in spec.solvers:
             if solver != "pk" and "pk" in speeds:
                 checks.append(

@@ -23,7 +23,7 @@ from aeroflutter.studies.data import (
     tolerance,
 )
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
-from aeroflutter.studies.solved import critical_speed, flutter_rows, vg_plot
+from aeroflutter.studies.solved import critical_speed, flutter_rows, nastran_points, vg_plot
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
 
 __all__ = ["AgardStudy", "BeamDlmStudy", "compute_agard", "compute_beam_dlm"]
@@ -89,7 +89,9 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
                 ),
             )
         title = f"{beam} beam: EB modes, DLM, p-k"
-        plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]"))
+        table = builtin_toml("thesis_chapter4_nastran.toml")[beam]
+        points = nastran_points(table)
+        plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]", reference=points))
     values: tuple[tuple[str, Value], ...] = ()
     if "uniform" in spec.beams:
         nc, ns = spec.boxes[0]
