@@ -165,15 +165,20 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
+    from aeroflutter.records.determinant_map import determinant_map
+    from aeroflutter.records.plot_data import vg_curves
     from aeroflutter.report.document import ComparisonRow, ReportSection, write_report
     from aeroflutter.report.plots import plot_vg_vf
 
     with staged_output(out) as stage:
         figures: tuple[str, ...] = ()
-        if analysis.result.branches or analysis.result.flutter_points:
-            plot_vg_vf(
-                analysis.result, stage / "vg_vf.png", title=f"{data['name']}: {data['method']}"
+        result = analysis.result
+        if result.branches or result.flutter_points:
+            determinant = (
+                determinant_map(analysis.system, result) if result.method == "determinant" else None
             )
+            curves = vg_curves(result, determinant=determinant)
+            plot_vg_vf(curves, stage / "vg_vf.png", title=f"{data['name']}: {data['method']}")
             figures = ("vg_vf.png",)
         crit = data["critical"] or {}
         ref = analysis.reference

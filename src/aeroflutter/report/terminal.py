@@ -19,8 +19,8 @@ def _num(value: float | None, digits: int = 6) -> str:
 def _branch(data: dict[str, Any], branch: int) -> str:
     for point in data["flutter"]:
         if point["branch"] == branch and point.get("branch_label"):
-            return f"branch {branch} ({point['branch_label']})"
-    return f"branch {branch}"
+            return f"on {point['branch_label']}"
+    return f"on branch {branch + 1}"
 
 
 def _wrap(text: str, first: str, rest: str) -> list[str]:
@@ -41,9 +41,10 @@ def _onsets(data: dict[str, Any]) -> list[str]:
             what += ", hump mode"
         text = (
             f"{what}: U = {_num(p['speed'])} at {_num(p['frequency_hz'], 5)} Hz "
-            f"({_num(p['frequency'], 5)} rad/s), k = {_num(p['reduced_frequency'], 4)}, "
-            f"{_branch(data, p['branch'])}"
+            f"({_num(p['frequency'], 5)} rad/s), k = {_num(p['reduced_frequency'], 4)}"
         )
+        if p.get("branch_label") or data.get("method") != "determinant":
+            text += f", {_branch(data, p['branch'])}"
         after = [r for r in recoveries if r["branch"] == p["branch"] and r["speed"] > p["speed"]]
         if after:
             back = min(after, key=lambda r: r["speed"])
