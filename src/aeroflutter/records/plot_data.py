@@ -37,7 +37,8 @@ def _floats(values: object) -> Floats:
 
 @dataclass(frozen=True, slots=True)
 class Stretch:
-    """Samples ``start:stop`` of a curve, all oscillatory or all aperiodic (real roots)."""
+    """Samples ``start:stop`` of a curve, all oscillatory or all aperiodic (real roots,
+    drawn dotted)."""
 
     start: int
     stop: int
@@ -196,28 +197,26 @@ def vg_curves(
         for br in result.branches
     )
     limits = _speed_limits(result)
-    g_lim = f_lim = None
+    axes: dict[str, tuple[float, float] | None] = {"damping_limits": None, "frequency_limits": None}
     if branches:
         u = np.concatenate([np.asarray(c.speed) for c in branches])
         g = np.concatenate([np.asarray(c.damping) for c in branches])
         f = np.concatenate([np.asarray(c.frequency_hz) for c in branches])
         inside = np.ones(u.shape, bool) if limits is None else (u >= limits[0]) & (u <= limits[1])
         onset_f = tuple(float(p.frequency_hz) for p in result.onsets)
-        g_lim = _robust_limits(g[inside], (-0.05, 0.05))
-        f_lim = _robust_limits(f[inside], (0.0, 0.0), onset_f)
+        axes["damping_limits"] = _robust_limits(g[inside], (-0.05, 0.05))
+        axes["frequency_limits"] = _robust_limits(f[inside], (0.0, 0.0), onset_f)
+    divergence = result.divergence_speed
     return VgCurves(
         method=result.method,
         branches=branches,
         onsets=tuple(Onset(float(p.speed), float(p.frequency_hz), p.hump) for p in result.onsets),
-        divergence_speed=None
-        if result.divergence_speed is None
-        else float(result.divergence_speed),
+        divergence_speed=None if divergence is None else float(divergence),
         speed_limits=limits,
-        damping_limits=g_lim,
-        frequency_limits=f_lim,
         speed_unit=unit,
         reference=reference,
         determinant=determinant,
+        **axes,
     )
 
 

@@ -16,19 +16,8 @@ from aeroflutter.records.json_record import modes_to_json
 from aeroflutter.records.plot_data import mode_shapes
 from aeroflutter.structure import compute_modes, shape_polynomials
 from aeroflutter.structure.solve import Method
+from aeroflutter.studies import data as study
 from aeroflutter.studies.beam_mode_notes import NOTES
-from aeroflutter.studies.data import (
-    ModePlot,
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    Tolerances,
-    Value,
-    fill,
-    quiet,
-    tolerance,
-)
 from aeroflutter.studies.references import builtin_path, builtin_toml
 
 __all__ = [
@@ -62,7 +51,7 @@ class ModalComparisonRow:
     relative_difference: float
     thesis_relative_difference: float
     note: str
-    values: tuple[tuple[str, Value], ...] = ()
+    values: tuple[tuple[str, study.Value], ...] = ()
     beam: str = ""
     method: str = ""
     mode: str = ""
@@ -78,7 +67,7 @@ class BeamModesStudy:
     beams: tuple[str, ...] = ("uniform", "tapered")
     plot_method: Method = "timoshenko"
     plot_modes: int = 2
-    tolerances: Tolerances = ()
+    tolerances: study.Tolerances = ()
 
 
 def load_thesis_modes() -> dict[str, Any]:
@@ -185,7 +174,7 @@ def modal_comparison_rows(beams: tuple[str, ...] = tuple(BEAMS)) -> list[ModalCo
             for q in _QUANTITIES:
                 value, t, r = ours[beam][label_method][q], float(thesis[q]), float(ref[q])
                 exact = extras.get(f"uniform_exact_{q}") if beam == "uniform" else None
-                own: dict[str, Value] = {
+                own: dict[str, study.Value] = {
                     "ours": value,
                     "thesis": t,
                     "reference": r,
@@ -228,7 +217,9 @@ def _poly(coefficients: Any) -> str:
     return "[" + ", ".join(f"{c:.6g}" for c in coefficients) + "]"
 
 
-def compute_beam_modes(spec: BeamModesStudy, progress: Progress = quiet) -> StudyResult:
+def compute_beam_modes(
+    spec: BeamModesStudy, progress: study.Progress = study.quiet
+) -> study.StudyResult:
     """The modal section: comparison rows, the plotted modes and their polynomial fits.
 
     Its results.json entry ``chapter4_modes`` holds ``{"rows": [...], "<beam>":
@@ -253,7 +244,7 @@ def compute_beam_modes(spec: BeamModesStudy, progress: Progress = quiet) -> Stud
         opts = replace(case.structure, method=method, bending_modes=n, torsion_modes=n)
         modes = compute_modes(case.wing, opts)
         title = f"{label}: {method.capitalize()}, {opts.elements} elements"
-        plots.append(ModePlot(f"modes_{beam}_beam.png", title, mode_shapes(modes)))
+        plots.append(study.ModePlot(f"modes_{beam}_beam.png", title, mode_shapes(modes)))
         poly = shape_polynomials(modes.take([0, n]))
         results[beam] = {
             "modes": modes_to_json(modes_entries(modes)),
@@ -266,33 +257,33 @@ def compute_beam_modes(spec: BeamModesStudy, progress: Progress = quiet) -> Stud
             f"{_poly(thesis['f_w'])}); f_theta = {_poly(poly[1])} (thesis "
             f"{_poly(thesis['f_theta'])})."
         )
-    section = Section(
+    section = study.Section(
         "Chapter 4: natural modes of the beams",
         (*_TEXT, *(f.replace("{", "{{").replace("}", "}}") for f in fits)),
         (),
         tuple(_report_row(r, spec) for r in rows),
         tuple(plots),
     )
-    return StudyResult((section,), (("chapter4_modes", results),))
+    return study.StudyResult((section,), (("chapter4_modes", results),))
 
 
 _TARGET = "Inputs' converged target {reference:.4g} rad/s. "
 
 
-def _report_row(row: ModalComparisonRow, spec: BeamModesStudy) -> Row:
+def _report_row(row: ModalComparisonRow, spec: BeamModesStudy) -> study.Row:
     """The report's row: ours against the thesis's printed value by the same method."""
     name = "solid_model" if row.method == "nastran" else "same_method"
-    return Row(
+    return study.Row(
         row.case,
         row.quantity,
         row.thesis,
         None,
         row.aeroflutter,
         _TARGET + row.note,
-        tolerance=tolerance(spec.tolerances, name),
+        tolerance=study.tolerance(spec.tolerances, name),
         values=row.values,
     )
 
 
 def _plain_note(row: ModalComparisonRow) -> str:
-    return fill(row.note, row.values)
+    return study.fill(row.note, row.values)

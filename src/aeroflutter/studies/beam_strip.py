@@ -14,15 +14,7 @@ from aeroflutter.pipeline import run_case, solve_system, wing_modes
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.polyfit import polynomial_modes
-from aeroflutter.studies.data import (
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    Tolerances,
-    quiet,
-    tolerance,
-)
+from aeroflutter.studies import data as study
 from aeroflutter.studies.references import builtin_toml, nastran_pk
 from aeroflutter.studies.solved import (
     critical_frequency_hz,
@@ -60,7 +52,7 @@ class BeamStripStudy:
     thesis_polynomials: tuple[str, ...] = ("lumped-mass", "euler-bernoulli", "timoshenko")
     mode_counts: tuple[int, ...] = (1, 2, 3)
     route_notes: tuple[tuple[str, str], ...] = ()
-    tolerances: Tolerances = ()
+    tolerances: study.Tolerances = ()
 
 
 def nastran_zero_damping(beam: str) -> tuple[float, float]:
@@ -127,15 +119,17 @@ _TEXT = (
 )
 
 
-def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> StudyResult:
+def compute_beam_strip(
+    spec: BeamStripStudy, progress: study.Progress = study.quiet
+) -> study.StudyResult:
     """The beam's strip-theory section and its results.json entries."""
     beam = spec.beam
     label = f"{beam} beam"
     nastran = nastran_pk(beam)
     u_table, f_table = nastran_zero_damping(beam)
-    tol = {name: tolerance(spec.tolerances, name) for name, _ in spec.tolerances}
+    tol = {name: study.tolerance(spec.tolerances, name) for name, _ in spec.tolerances}
     published = [
-        Row(
+        study.Row(
             label,
             "Nastran p-k flutter speed [m/s]",
             nastran["speed"],
@@ -144,7 +138,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
             "thesis's Nastran DLM p-k as stated; thesis column: zero crossing of its printed table",
             role="published",
         ),
-        Row(
+        study.Row(
             label,
             "Nastran p-k flutter frequency [Hz]",
             nastran["frequency_hz"],
@@ -153,8 +147,8 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
             role="published",
         ),
     ]
-    rows: list[Row] = []
-    checks: list[Row] = []
+    rows: list[study.Row] = []
+    checks: list[study.Row] = []
     plots = []
     results = []
     pk_speeds: dict[str, float | None] = {}
@@ -169,7 +163,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
             if solver == "pk":
                 pk_speeds[method] = speeds[solver]
                 rows.append(
-                    Row(
+                    study.Row(
                         label,
                         f"flutter speed [m/s], {method}, pk",
                         nastran["speed"],
@@ -180,7 +174,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
                     )
                 )
                 rows.append(
-                    Row(
+                    study.Row(
                         label,
                         f"flutter frequency [Hz], {method}, pk",
                         nastran["frequency_hz"],
@@ -200,7 +194,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
         for solver in spec.solvers:
             if solver != "pk" and "pk" in speeds:
                 checks.append(
-                    Row(
+                    study.Row(
                         label,
                         f"flutter speed [m/s], {method}, {solver}",
                         speeds["pk"],
@@ -215,7 +209,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
     for method, speed in pk_speeds.items():
         if method != spec.plot_method and spec.plot_method in pk_speeds:
             checks.append(
-                Row(
+                study.Row(
                     label,
                     f"p-k flutter speed [m/s], {method} modes",
                     pk_speeds[spec.plot_method],
@@ -234,7 +228,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
         progress(f"  {beam} beam: the thesis's own {method} polynomials")
         extra = route_notes.get(method)
         rows.append(
-            Row(
+            study.Row(
                 label,
                 f"p-k speed on the thesis's {method} polynomials",
                 nastran["speed"],
@@ -247,7 +241,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
         )
     eb_speed = critical_speed(run_case(eb, method="pk"))
     checks.append(
-        Row(
+        study.Row(
             label,
             "p-k flutter speed [m/s], polynomial-fit route",
             eb_speed,
@@ -263,7 +257,7 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
     for n in more_counts:
         more = parse_case(beam_case_data(beam, "euler-bernoulli", bending=n, torsion=n))
         checks.append(
-            Row(
+            study.Row(
                 label,
                 f"p-k flutter speed [m/s], {n}+{n} modes",
                 eb_speed,
@@ -274,11 +268,11 @@ def compute_beam_strip(spec: BeamStripStudy, progress: Progress = quiet) -> Stud
                 tolerance=tol["mode_count"],
             )
         )
-    section = Section(
+    section = study.Section(
         f"Chapter 4: {beam} beam, strip theory vs Nastran",
         (_TEXT,),
         (("beam", beam), ("speed", nastran["speed"]), ("frequency_hz", nastran["frequency_hz"])),
         (*published, *rows, *checks),
         tuple(plots),
     )
-    return StudyResult((section,), tuple(results))
+    return study.StudyResult((section,), tuple(results))

@@ -10,16 +10,7 @@ import numpy as np
 from aeroflutter.aero.theodorsen import theodorsen_exact, theodorsen_jones, theodorsen_one_pole
 from aeroflutter.pipeline import Analysis, run_case
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import (
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    Tolerances,
-    Value,
-    quiet,
-    tolerance,
-)
+from aeroflutter.studies import data as study
 from aeroflutter.studies.references import builtin_case, builtin_toml
 from aeroflutter.studies.solved import critical_speed, vg_plot
 
@@ -35,7 +26,7 @@ class TheodorsenStudy:
 
     table: str = "theodorsen_table"
     error_range: tuple[float, float, int] = (0.01, 2.0, 400)
-    tolerances: Tolerances = ()
+    tolerances: study.Tolerances = ()
 
 
 _THEODORSEN_TEXT = (
@@ -45,17 +36,19 @@ _THEODORSEN_TEXT = (
 )
 
 
-def compute_theodorsen(spec: TheodorsenStudy, progress: Progress = quiet) -> StudyResult:
+def compute_theodorsen(
+    spec: TheodorsenStudy, progress: study.Progress = study.quiet
+) -> study.StudyResult:
     """The Theodorsen-function section: table rows and the approximations' errors."""
     ref = builtin_toml(REFERENCES)[spec.table]
     k = np.array(ref["k"])
     exact = theodorsen_exact(k)
     rows = []
-    table_tolerance = tolerance(spec.tolerances, "table")
+    table_tolerance = study.tolerance(spec.tolerances, "table")
     for i, kk in enumerate(k):
         for part, value in (("F", float(exact[i].real)), ("G", float(exact[i].imag))):
             rows.append(
-                Row(
+                study.Row(
                     "C(k) exact",
                     f"{part}(k = {kk:g})",
                     ref[part][i],
@@ -68,7 +61,7 @@ def compute_theodorsen(spec: TheodorsenStudy, progress: Progress = quiet) -> Stu
     k_min, k_max, count = spec.error_range
     kk = np.geomspace(k_min, k_max, int(count))
     c = theodorsen_exact(kk)
-    values: tuple[tuple[str, Value], ...] = (
+    values: tuple[tuple[str, study.Value], ...] = (
         ("k_min", float(k_min)),
         ("k_max", float(k_max)),
         ("jones_error_pct", 100 * float(np.max(np.abs(theodorsen_jones(kk) - c) / np.abs(c)))),
@@ -77,8 +70,8 @@ def compute_theodorsen(spec: TheodorsenStudy, progress: Progress = quiet) -> Stu
             100 * float(np.max(np.abs(theodorsen_one_pole(kk) - c) / np.abs(c))),
         ),
     )
-    section = Section("Theodorsen's function", (_THEODORSEN_TEXT,), values, tuple(rows))
-    return StudyResult((section,))
+    section = study.Section("Theodorsen's function", (_THEODORSEN_TEXT,), values, tuple(rows))
+    return study.StudyResult((section,))
 
 
 @dataclass(frozen=True, slots=True)
@@ -104,7 +97,7 @@ class SectionStudy:
     divergence_after: str = ""
     plots: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
-    tolerances: Tolerances = ()
+    tolerances: study.Tolerances = ()
 
 
 def _reported_speed(spec: SectionStudy, analysis: Analysis) -> float | None:
@@ -117,14 +110,14 @@ def _reported_speed(spec: SectionStudy, analysis: Analysis) -> float | None:
     return speed / (s.semi_chord * s.omega_plunge)
 
 
-def _divergence_row(analysis: Analysis, spec: SectionStudy) -> Row:
+def _divergence_row(analysis: Analysis, spec: SectionStudy) -> study.Row:
     s = analysis.case.section
     closed = (
         s.semi_chord
         * s.omega_pitch
         * np.sqrt(s.radius_of_gyration_sq * s.mass_ratio / (1 + 2 * s.elastic_axis))
     )
-    return Row(
+    return study.Row(
         analysis.name,
         "divergence speed [ft/s]",
         float(closed),
@@ -133,16 +126,18 @@ def _divergence_row(analysis: Analysis, spec: SectionStudy) -> Row:
         "divergence eigenproblem against the closed form U_D = b w_alpha r sqrt(mu/(1 + 2a))",
         role="cross-check",
         against="closed form",
-        tolerance=tolerance(spec.tolerances, "divergence"),
+        tolerance=study.tolerance(spec.tolerances, "divergence"),
     )
 
 
-def compute_section(spec: SectionStudy, progress: Progress = quiet) -> StudyResult:
+def compute_section(
+    spec: SectionStudy, progress: study.Progress = study.quiet
+) -> study.StudyResult:
     """Rows, V-g plots and results.json entries of one typical section."""
     case = builtin_case(spec.case)
     ref = builtin_toml(REFERENCES)[spec.case]
-    rows: list[Row] = []
-    checks: list[Row] = []
+    rows: list[study.Row] = []
+    checks: list[study.Row] = []
     plots = []
     results = []
     speeds: dict[str, float | None] = {}
@@ -153,19 +148,19 @@ def compute_section(spec: SectionStudy, progress: Progress = quiet) -> StudyResu
         results.append((f"{spec.case}/{method}", analysis_to_json(analysis)))
         speeds[method] = value = _reported_speed(spec, analysis)
         rows.append(
-            Row(
+            study.Row(
                 case.name,
                 f"{ref['quantity']}, {method}",
                 ref["reference"],
                 ref.get(f"thesis_{method}"),
                 value,
                 ref["source"] if method == first else "",
-                tolerance=tolerance(spec.tolerances, "speed"),
+                tolerance=study.tolerance(spec.tolerances, "speed"),
             )
         )
         if method != first:
             checks.append(
-                Row(
+                study.Row(
                     case.name,
                     f"{ref['quantity']}, {method}",
                     speeds[first],
@@ -174,7 +169,7 @@ def compute_section(spec: SectionStudy, progress: Progress = quiet) -> StudyResu
                     f"the {method} method against the {first} method",
                     role="cross-check",
                     against=f"{first} method",
-                    tolerance=tolerance(spec.tolerances, "methods"),
+                    tolerance=study.tolerance(spec.tolerances, "methods"),
                 )
             )
         if method in spec.plots and (analysis.result.branches or analysis.result.flutter_points):
@@ -182,14 +177,14 @@ def compute_section(spec: SectionStudy, progress: Progress = quiet) -> StudyResu
             plots.append(vg_plot(analysis, f"{spec.case}_{method}.png", title, spec.speed_label))
         if method == spec.divergence_after:
             checks.append(_divergence_row(analysis, spec))
-    section = Section(
+    section = study.Section(
         case.name, spec.notes, _note_values(ref, speeds), (*rows, *checks), tuple(plots)
     )
-    return StudyResult((section,), tuple(results))
+    return study.StudyResult((section,), tuple(results))
 
 
-def _note_values(ref: dict, speeds: dict[str, float | None]) -> tuple[tuple[str, Value], ...]:
-    values: dict[str, Value] = {"reference": float(ref["reference"])}
+def _note_values(ref: dict, speeds: dict[str, float | None]) -> tuple[tuple[str, study.Value], ...]:
+    values: dict[str, study.Value] = {"reference": float(ref["reference"])}
     values.update({f"speed_{m}": u for m, u in speeds.items()})
     found = [u for u in speeds.values() if u is not None]
     last = list(speeds.values())[-1]

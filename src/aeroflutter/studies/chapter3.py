@@ -9,16 +9,7 @@ import numpy as np
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import run_case
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import (
-    MapPlot,
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    Tolerances,
-    quiet,
-    tolerance,
-)
+from aeroflutter.studies import data as study
 from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, flutter_rows, vg_plot
 from aeroflutter.studies.thesis_wings import SEA_LEVEL_DENSITY, nine_wing_case_data
 
@@ -34,7 +25,7 @@ class NineWingStudy:
     aspect_ratios: tuple[float, ...]
     thickness_ratios: tuple[float, ...]
     mode_counts: tuple[int, ...] = (1, 2, 3)
-    tolerances: Tolerances = ()
+    tolerances: study.Tolerances = ()
 
 
 _TEXT = (
@@ -48,10 +39,12 @@ _TEXT = (
 _COUNTS = "Effect of more assumed modes: each against {n} bending + {n} torsion mode."
 
 
-def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> StudyResult:
+def compute_nine_wings(
+    spec: NineWingStudy, progress: study.Progress = study.quiet
+) -> study.StudyResult:
     """k and p-k on each wing, the mode-count rows, the V-g plots and the speed map."""
-    rows: list[Row] = []
-    count_rows: list[Row] = []
+    rows: list[study.Row] = []
+    count_rows: list[study.Row] = []
     plots = []
     results = []
     speed_map = np.full((len(spec.aspect_ratios), len(spec.thickness_ratios)), np.nan)
@@ -67,7 +60,7 @@ def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> Study
             results.append((f"chapter3/{tag}/pk", analysis_to_json(pk_run)))
             u_k, u_pk = critical_speed(k_run), critical_speed(pk_run)
             speed_map[i, j] = np.nan if u_pk is None else u_pk
-            methods = tolerance(spec.tolerances, "methods")
+            methods = study.tolerance(spec.tolerances, "methods")
             rows += flutter_rows(
                 case.name,
                 pk_run,
@@ -89,7 +82,7 @@ def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> Study
                     parse_case(nine_wing_case_data(ar, tr, bending=n, torsion=n)), method="k"
                 )
                 count_rows.append(
-                    Row(
+                    study.Row(
                         case.name,
                         f"k-method flutter speed [m/s], {n}+{n} modes",
                         u_k,
@@ -97,10 +90,10 @@ def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> Study
                         critical_speed(more),
                         role="cross-check",
                         against=f"{base}+{base} modes",
-                        tolerance=tolerance(spec.tolerances, "mode_count"),
+                        tolerance=study.tolerance(spec.tolerances, "mode_count"),
                     )
                 )
-    speed_plot = MapPlot(
+    speed_plot = study.MapPlot(
         "chapter3_map.png",
         "p-k flutter speed [m/s], strip theory",
         tuple(tuple(float(v) for v in row) for row in speed_map),
@@ -109,16 +102,18 @@ def compute_nine_wings(spec: NineWingStudy, progress: Progress = quiet) -> Study
         "aspect ratio",
         "thickness ratio",
     )
-    return StudyResult(
+    return study.StudyResult(
         (
-            Section(
+            study.Section(
                 "Chapter 3: nine strip-theory wings (k vs p-k)",
                 (_TEXT,),
                 (("density", SEA_LEVEL_DENSITY),),
                 tuple(rows),
                 (speed_plot, *plots),
             ),
-            Section("Chapter 3: number of modes", (_COUNTS,), (("n", base),), tuple(count_rows)),
+            study.Section(
+                "Chapter 3: number of modes", (_COUNTS,), (("n", base),), tuple(count_rows)
+            ),
         ),
         tuple(results),
     )

@@ -12,16 +12,7 @@ from aeroflutter.cases.loader import parse_case
 from aeroflutter.pipeline import Analysis, build_system, run_case, solve_system, wing_modes
 from aeroflutter.pipeline.run import analysis_of
 from aeroflutter.records.json_record import analysis_to_json
-from aeroflutter.studies.data import (
-    Progress,
-    Row,
-    Section,
-    StudyResult,
-    Tolerances,
-    Value,
-    quiet,
-    tolerance,
-)
+from aeroflutter.studies import data as study
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
 from aeroflutter.studies.solved import critical_speed, flutter_rows, nastran_points, vg_plot
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
@@ -37,7 +28,7 @@ class BeamDlmStudy:
 
     beams: tuple[str, ...] = ("uniform", "tapered")
     boxes: tuple[tuple[int, int], ...] = ((8, 24), (12, 36))
-    tolerances: Tolerances = ()
+    tolerances: study.Tolerances = ()
 
 
 _BEAMS_TEXT = (
@@ -63,9 +54,11 @@ def _at_nastran_frequencies(ours: Analysis, nastran: dict[str, Any]) -> Analysis
     return analysis_of(case, system, solve_system(case, system, "pk"))
 
 
-def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyResult:
+def compute_beam_dlm(
+    spec: BeamDlmStudy, progress: study.Progress = study.quiet
+) -> study.StudyResult:
     """Rows, plots and results.json entries of the beams' doublet-lattice runs."""
-    rows: list[Row] = []
+    rows: list[study.Row] = []
     plots = []
     results = []
     solved: dict[tuple[str, tuple[int, int]], Analysis] = {}
@@ -84,15 +77,15 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
                 (nastran["speed"], nastran["frequency_hz"]),
                 note="reference: thesis's Nastran DLM p-k",
                 tolerances=(
-                    tolerance(spec.tolerances, "nastran_speed"),
-                    tolerance(spec.tolerances, "nastran_frequency"),
+                    study.tolerance(spec.tolerances, "nastran_speed"),
+                    study.tolerance(spec.tolerances, "nastran_frequency"),
                 ),
             )
         title = f"{beam} beam: EB modes, DLM, p-k"
         table = builtin_toml("thesis_chapter4_nastran.toml")[beam]
         points = nastran_points(table)
         plots.append(vg_plot(run, f"dlm_{beam}_pk.png", title, "U [m/s]", reference=points))
-    values: tuple[tuple[str, Value], ...] = ()
+    values: tuple[tuple[str, study.Value], ...] = ()
     if "uniform" in spec.beams:
         nc, ns = spec.boxes[0]
         progress(f"  uniform beam at Nastran's modal frequencies, {nc} x {ns} boxes: p-k")
@@ -101,14 +94,14 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
         shifted = _at_nastran_frequencies(ours, nastran_modes)
         reference = nastran_pk("uniform")["speed"]
         rows.append(
-            Row(
+            study.Row(
                 "uniform beam",
                 f"flutter speed [m/s], EB shapes at Nastran's frequencies, DLM {nc} x {ns}",
                 reference,
                 None,
                 critical_speed(shifted),
                 "reference: thesis's Nastran DLM p-k",
-                tolerance=tolerance(spec.tolerances, "nastran_speed"),
+                tolerance=study.tolerance(spec.tolerances, "nastran_speed"),
             )
         )
         values = (
@@ -122,14 +115,14 @@ def compute_beam_dlm(spec: BeamDlmStudy, progress: Progress = quiet) -> StudyRes
             ("nc", nc),
             ("ns", ns),
         )
-    section = Section(
+    section = study.Section(
         "Chapter 4: the beams with aeroflutter's doublet lattice",
         (_BEAMS_TEXT,),
         values,
         tuple(rows),
         tuple(plots),
     )
-    return StudyResult((section,), tuple(results))
+    return study.StudyResult((section,), tuple(results))
 
 
 def _pct(value: float | None, reference: float) -> float | None:
@@ -145,7 +138,7 @@ class AgardStudy:
     max_mach: float = 0.91
     thesis_mach: float = 0.901
     boxes: tuple[int, int] = (8, 16)
-    tolerances: Tolerances = ()
+    tolerances: study.Tolerances = ()
 
 
 _AGARD_TEXT = (
@@ -160,11 +153,11 @@ _AGARD_TEXT = (
 )
 
 
-def _table_rows() -> list[Row]:
+def _table_rows() -> list[study.Row]:
     """The thesis's tables 4.3 (mode frequencies) and 4.4 (flutter): Nastran vs experiment."""
     t = builtin_toml("thesis_chapter4_nastran.toml")["agard445_6"]
     rows = [
-        Row(
+        study.Row(
             "AGARD 445.6",
             f"mode {i + 1} frequency [Hz]",
             exp,
@@ -182,7 +175,7 @@ def _table_rows() -> list[Row]:
         ("flutter frequency [Hz]", "flutter_frequency_hz"),
     ):
         rows.append(
-            Row(
+            study.Row(
                 "AGARD 445.6",
                 quantity,
                 t[f"{key}_experiment"],
@@ -195,7 +188,7 @@ def _table_rows() -> list[Row]:
     return rows
 
 
-def compute_agard(spec: AgardStudy, progress: Progress = quiet) -> StudyResult:
+def compute_agard(spec: AgardStudy, progress: study.Progress = study.quiet) -> study.StudyResult:
     """AGARD 445.6 by the doublet lattice at the subsonic test points."""
     base = str(builtin_path("agard445"))
     table = builtin_csv("agard445/flutter_experiment.csv")
@@ -224,19 +217,19 @@ def compute_agard(spec: AgardStudy, progress: Progress = quiet) -> StudyResult:
             nastran if at_thesis else (None, None),
             note="reference: experiment; thesis: Nastran",
             tolerances=(
-                tolerance(spec.tolerances, "experiment_speed"),
-                tolerance(spec.tolerances, "experiment_frequency"),
+                study.tolerance(spec.tolerances, "experiment_speed"),
+                study.tolerance(spec.tolerances, "experiment_frequency"),
             ),
         )
         if at_thesis:
             file = f"dlm_agard445_m{mach:g}_pk.png".replace(".", "", 1)
             title = f"AGARD 445.6, M = {mach:g}: DLM, p-k"
             plots.append(vg_plot(run, file, title, "U [m/s]"))
-    section = Section(
+    section = study.Section(
         "AGARD 445.6 weakened wing: aeroflutter's doublet lattice against the wind tunnel",
         (_AGARD_TEXT,),
         (("nc", nc), ("ns", ns), ("thesis_mach", spec.thesis_mach), ("max_mach", spec.max_mach)),
         tuple(rows),
         tuple(plots),
     )
-    return StudyResult((section,), tuple(results))
+    return study.StudyResult((section,), tuple(results))
