@@ -165,9 +165,10 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
+    from aeroflutter.records.comparison import reference_checks
     from aeroflutter.records.determinant_map import determinant_map
     from aeroflutter.records.plot_data import vg_curves
-    from aeroflutter.report.document import ComparisonRow, ReportSection, write_report
+    from aeroflutter.report.document import ReportSection, write_report
     from aeroflutter.report.plots import plot_vg_vf
 
     with staged_output(out) as stage:
@@ -180,22 +181,15 @@ def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
             curves = vg_curves(result, determinant=determinant)
             plot_vg_vf(curves, stage / "vg_vf.png", title=f"{data['name']}: {data['method']}")
             figures = ("vg_vf.png",)
-        crit = data["critical"] or {}
         ref = analysis.reference
-        name, note = data["name"], ref.source
-        rows = (
-            ComparisonRow(name, "flutter speed", ref.flutter_speed, None, crit.get("speed"), note),
-            ComparisonRow(
-                name,
-                "flutter frequency [Hz]",
-                ref.flutter_frequency_hz,
-                None,
-                crit.get("frequency_hz"),
-                note,
-            ),
-            ComparisonRow(
-                name, "divergence speed", ref.divergence_speed, None, data["divergence_speed"], note
-            ),
+        given = {
+            "source": ref.source,
+            "flutter_speed": ref.flutter_speed,
+            "flutter_frequency_hz": ref.flutter_frequency_hz,
+            "divergence_speed": ref.divergence_speed,
+        }
+        rows = tuple(
+            reference_checks(data["name"], given, data["critical"], data["divergence_speed"])
         )
         text = tuple(data["warnings"]) or ("No warnings.",)
         write_report(
