@@ -168,3 +168,19 @@ def test_eigen_solves_are_counted_honestly(monkeypatch, request, method, grid, s
         budget = grid.size + 1 + 60 * crossings
     assert 0 < result.work.eigen_solves <= budget
     assert result.work.root_evaluations <= 60 * 4 * max(crossings, 1)
+
+
+@pytest.mark.parametrize("system_name", ["fung_system", "flap_system"])
+def test_every_method_names_the_flutter_point_by_the_same_mode(request, system_name):
+    """The crossing is named by its own motion (the flutter matrix's null vector), so the
+    three methods, which find the same point, give it one name, although their branches
+    are labelled by where they start (on the 3-DOF section k flutters on the branch that
+    starts as alpha, p-k on the one that starts as h)."""
+    system = request.getfixturevalue(system_name)
+    speeds = (50.0, 400.0) if system_name == "fung_system" else (1.0, 12.0)
+    grids = {KGrid: KGrid.linspace(0.01, 2.0, 2000), SpeedGrid: SpeedGrid.linspace(*speeds, 200)}
+    modes = {
+        name: solve(system, grids[spec.grid_type], method=name).critical.mode
+        for name, spec in SOLVERS.items()
+    }
+    assert len(set(modes.values())) == 1 and next(iter(modes.values())).startswith("mode "), modes

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -29,6 +29,7 @@ from aeroflutter.flutter.outcome import SolverOutcome
 from aeroflutter.flutter.pk import PKOptions, pk_method
 from aeroflutter.flutter.result import FlutterResult, WorkCounters
 from aeroflutter.flutter.system import GeneralizedSystem
+from aeroflutter.flutter.tracking import point_mode
 
 __all__ = ["METHOD_ALIASES", "SOLVERS", "SolverSpec", "canonical_method", "method_names", "solve"]
 
@@ -161,13 +162,18 @@ def solve(
 def _finish(
     system: GeneralizedSystem, grid: KGrid | SpeedGrid, method: str, outcome: SolverOutcome
 ) -> FlutterResult:
-    """The epilogue every method shares."""
+    """The epilogue every method shares; each crossing is named by its own motion
+    (:func:`~aeroflutter.flutter.tracking.point_mode`: one SVD of an n x n matrix, not
+    counted as an eigen-solve)."""
     if isinstance(grid, KGrid):
         ratio = aero_to_structure_ratio(system, reduced_frequency=grid.reduced_frequency)
     else:
         ratio = aero_to_structure_ratio(system, speed=grid.speed)
     notes = [*outcome.notes, *negligible_aero_note(ratio)]
-    points = tuple(sorted(outcome.flutter_points, key=lambda p: p.speed))
+    points = tuple(
+        replace(p, mode=point_mode(system, p.speed, p.frequency, p.reduced_frequency))
+        for p in sorted(outcome.flutter_points, key=lambda p: p.speed)
+    )
     if not any(p.kind == "onset" for p in points):
         notes.append(f"no flutter onset in the swept range {grid.describe()}")
     for note in notes:

@@ -77,6 +77,10 @@ class FlutterPoint:
         static divergence speed.
     hump : bool
         True for an onset whose branch later recovers inside the sweep.
+    mode : str
+        The in-vacuo mode that takes the largest part in the motion at the point (e.g.
+        ``"mode 2 (alpha)"``), from the null vector of the flutter matrix there, so that
+        every method names the same point the same way; set by ``solve``.
     """
 
     speed: float
@@ -85,6 +89,7 @@ class FlutterPoint:
     branch: int
     kind: Literal["onset", "recovery", "divergence"] = "onset"
     hump: bool = False
+    mode: str = ""
 
     @property
     def frequency_hz(self) -> float:

@@ -16,6 +16,8 @@ import scipy.linalg
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
+from aeroflutter.flutter.system import GeneralizedSystem
+
 __all__ = [
     "branch_label",
     "branch_labels",
@@ -194,3 +196,28 @@ def branch_label(
     _, phi = in_vacuo_modes(mass, stiffness)
     i = int(np.argmax(share))
     return _mode_name(i + 1, phi[:, i], mass, dof_labels)
+
+
+def point_mode(
+    system: GeneralizedSystem, speed: float, frequency: float, reduced_frequency: float
+) -> str:
+    """The in-vacuo mode with the largest participation in the motion at a neutral point.
+
+    At zero damping the motion is the null vector of the flutter matrix
+    ``-omega^2 M + i omega B + (1 + i g) K - q_inf Q(k)`` (the system's equation); it is
+    taken as the right singular vector of its smallest singular value, and named as
+    :func:`branch_label` names a branch.
+    """
+    w, k = float(frequency), float(reduced_frequency)
+    q_aero = system.dynamic_pressure(speed) * system.aero_matrices(np.array([k]))[0]
+    matrix = (
+        -(w**2) * system.mass
+        + 1j * w * system.damping
+        + (1.0 + 1j * system.structural_damping) * system.stiffness
+        - q_aero
+    )
+    if not np.all(np.isfinite(matrix)):
+        return ""
+    _, _, vh = np.linalg.svd(matrix)
+    vector = vh[-1].conj()[:, None]
+    return branch_label(vector, system.mass, system.stiffness, system.dof_labels)

@@ -75,6 +75,7 @@ def analysis_to_json(analysis: Analysis) -> dict[str, Any]:
                 "reduced_frequency": p.reduced_frequency,
                 "branch": p.branch,
                 "branch_label": result.branches[p.branch].label if result.branches else None,
+                "mode": p.mode or None,
                 "hump": p.hump,
                 "speed_index_pitch": pitch,
                 "speed_index_plunge": plunge,

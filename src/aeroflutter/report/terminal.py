@@ -43,7 +43,12 @@ def _onsets(data: dict[str, Any]) -> list[str]:
             f"{what}: U = {_num(p['speed'])} at {_num(p['frequency_hz'], 5)} Hz "
             f"({_num(p['frequency'], 5)} rad/s), k = {_num(p['reduced_frequency'], 4)}"
         )
-        if p.get("branch_label") or data.get("method") != "determinant":
+        label = p.get("branch_label")
+        if p.get("mode") and label and label != p["mode"]:
+            text += f", motion mostly {p['mode']}, on the branch of {label}"
+        elif p.get("mode"):
+            text += f", motion mostly {p['mode']}"
+        elif p.get("branch_label") or data.get("method") != "determinant":
             text += f", {_branch(data, p['branch'])}"
         after = [r for r in recoveries if r["branch"] == p["branch"] and r["speed"] > p["speed"]]
         if after:
