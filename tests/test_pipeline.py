@@ -59,3 +59,18 @@ def test_one_b_ref_whatever_the_aerodynamic_model():
     b_lattice = parse_case(lattice).reference_semi_chord
     root, tip = 1.0, 0.5  # the tapered beam's chords
     assert b_strip == b_lattice == pytest.approx(0.5 * (root + 0.75 * (tip - root)))
+
+
+def test_pk_reports_its_converged_pairs_to_a_progress_callback(fung_system):
+    """The p-k sweep calls ``PKOptions.progress`` with the pairs that converge in each
+    iteration (a progress bar's update; the solver writes nothing), and the callback
+    does not change the answer."""
+    from aeroflutter.flutter import SpeedGrid, solve
+
+    grid = SpeedGrid.linspace(50.0, 400.0, 71)
+    seen: list[int] = []
+    with_bar = solve(fung_system, grid, method="pk", options=PKOptions(progress=seen.append))
+    plain = solve(fung_system, grid, method="pk")
+    assert sum(seen) == grid.size * fung_system.size
+    assert with_bar.critical.speed == plain.critical.speed
+    assert PKOptions(progress=seen.append) == PKOptions()

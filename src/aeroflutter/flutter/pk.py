@@ -123,6 +123,8 @@ def _converge_roots(
         omega_prev[active], h_prev[active] = omega[active], h
         omega[active] = np.where(done, new_omega, np.maximum(omega[active] + step, 0.0))
         active = active[~done]
+        if options.progress is not None:
+            options.progress(int(done.sum()))
         if it == _STATIC_AFTER or it == options.max_iterations - 1:
             cycling = active[went_static[active]] if it < options.max_iterations - 1 else active
             still, solves = _settle_static(system, u_pairs, mode, cycling, roots, vectors, scale)

@@ -3,7 +3,8 @@ and a root followed by continuity (see :mod:`aeroflutter.flutter.pk`)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,12 +38,16 @@ class PKOptions:
         Locate each g = 0 crossing by Brent's method on U.
     xtol : float
         Relative tolerance in speed of the refinement.
+    progress : callable or None
+        Called with the number of (speed, mode) pairs that converged in each iteration
+        (the caller's progress bar; the solver itself never writes).
     """
 
     tolerance: float = 1e-8
     max_iterations: int = 60
     refine: bool = True
     xtol: float = 1e-10
+    progress: Callable[[int], None] | None = field(default=None, compare=False)
 
 
 def state_roots(

@@ -20,6 +20,7 @@ from aeroflutter.flutter.system import GeneralizedSystem
 from aeroflutter.pipeline.memory import solver_memory, structure_memory
 from aeroflutter.pipeline.modes import system_mode_entries
 from aeroflutter.pipeline.notes import lattice_resolution_notes, unused_input_notes
+from aeroflutter.pipeline.progress import progress_bar
 from aeroflutter.pipeline.result import Analysis, Reference
 from aeroflutter.pipeline.systems import build_system
 from aeroflutter.resources import check_memory
@@ -78,11 +79,20 @@ def solver_options(spec: SolverSpec, settings: SolverSettings) -> Any:
 
 
 def solve_system(case: Any, system: GeneralizedSystem, method: str | None = None) -> FlutterResult:
-    """Solve ``system`` with the case's grid and options for ``method`` (default: the case's)."""
+    """Solve ``system`` with the case's grid and options for ``method`` (default: the case's).
+
+    A method whose options take a ``progress`` callback (p-k) gets a progress bar of its
+    (speed, mode) pairs, shown after two seconds on a terminal.
+    """
     spec = _spec(method or case.solver.method)
     grid = sweep_grid(spec, case.solver, system)
+    options = solver_options(spec, case.solver)
+    pairs = grid.size * system.size
     try:
-        return solve(system, grid, method=spec, options=solver_options(spec, case.solver))
+        if "progress" not in {f.name for f in fields(spec.options_type)}:
+            return solve(system, grid, method=spec, options=options)
+        with progress_bar(pairs, f"{spec.name} sweep", unit=" pairs") as update:
+            return solve(system, grid, method=spec, options=replace(options, progress=update))
     except ReducedFrequencyRangeError as error:
         field = "solver.speed" if isinstance(grid, SpeedGrid) else "solver.reduced_frequency"
         raise CaseError(field, str(error)) from None
