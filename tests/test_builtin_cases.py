@@ -297,6 +297,6 @@ def test_wheel_install_runs_builtin_cases_by_name(tmp_path):
         [exe, "run", "fung_2dof"], cwd=outside, env=env, capture_output=True, text=True
     )
     assert run.returncode == 0, run.stderr
-    assert "flutter speed 161.7" in run.stdout
+    assert "critical: U = 161.7" in run.stdout
     version = subprocess.run([exe, "--version"], env=env, capture_output=True, text=True)
     assert version.stdout.strip() == f"aeroflutter {aeroflutter.__version__}"

@@ -30,9 +30,9 @@ from aeroflutter.structure import (
 from aeroflutter.structure.analytic import cantilever_bending_roots, cantilever_bending_shape
 from aeroflutter.structure.modes import Modes
 from aeroflutter.structure.section import TypicalSection
+from aeroflutter.studies.references import nastran_pk
 from aeroflutter.studies.thesis_wings import (
     ASPECT_RATIOS,
-    NASTRAN_PK,
     THICKNESS_RATIOS,
     beam_case_data,
     nine_wing_case_data,
@@ -159,7 +159,7 @@ def test_chapter4_strip_below_nastran_and_methods_agree(beam):
         for m in ("euler-bernoulli", "timoshenko", "lumped-mass")
     }
     eb = speeds["euler-bernoulli"]
-    assert eb < NASTRAN_PK[beam]["speed"]  # the thesis's conclusion: strip is conservative
+    assert eb < nastran_pk(beam)["speed"]  # the thesis's conclusion: strip is conservative
     assert abs(speeds["timoshenko"] - eb) <= EB_TIMOSHENKO_TOL * eb
     assert abs(speeds["lumped-mass"] - eb) <= LUMPED_TOL * eb
 

@@ -27,7 +27,7 @@ from aeroflutter.studies.references import (
     builtin_toml,
     nastran_pk,
 )
-from aeroflutter.studies.thesis_wings import CHAPTER4_BEAMS, NASTRAN_PK
+from aeroflutter.studies.thesis_wings import CHAPTER4_BEAMS
 
 RAW_BUILTIN = Path(aeroflutter.__file__).resolve().parent / "cases" / "builtin"
 
@@ -67,7 +67,7 @@ def test_nastran_references_are_the_files_and_its_tables_zero_crossing():
     raw = tomllib.loads(_raw("references/thesis_chapter4_nastran.toml"))
     for beam in CHAPTER4_BEAMS:
         stated = raw[beam]["flutter"]  # the flutter point the thesis states for the table
-        assert nastran_pk(beam) == NASTRAN_PK[beam] == stated
+        assert nastran_pk(beam) == stated
         # ... is the table's zero-damping crossing, interpolated, to the thesis's 0.1
         u, g, f = (np.array(raw[beam][key]) for key in ("velocity", "damping", "frequency_hz"))
         i = np.flatnonzero((g[:-1] < 0.0) & (g[1:] >= 0.0))[0]

@@ -181,13 +181,7 @@ def _write_run_outputs(out: Path, analysis: Any, data: dict[str, Any]) -> None:
             curves = vg_curves(result, determinant=determinant)
             plot_vg_vf(curves, stage / "vg_vf.png", title=f"{data['name']}: {data['method']}")
             figures = ("vg_vf.png",)
-        ref = analysis.reference
-        given = {
-            "source": ref.source,
-            "flutter_speed": ref.flutter_speed,
-            "flutter_frequency_hz": ref.flutter_frequency_hz,
-            "divergence_speed": ref.divergence_speed,
-        }
+        given = data.get("reference") or {}  # the case's [reference], as the JSON states it
         rows = tuple(
             reference_checks(data["name"], given, data["critical"], data["divergence_speed"])
         )

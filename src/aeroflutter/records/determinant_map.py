@@ -12,13 +12,9 @@ from aeroflutter.flutter.grids import KGrid
 from aeroflutter.flutter.kmethod import k_method_matrices
 from aeroflutter.flutter.result import FlutterResult
 from aeroflutter.flutter.system import GeneralizedSystem
-from aeroflutter.records.plot_data import DeterminantMap
+from aeroflutter.records.plot_data import DeterminantMap, float_tuple
 
 __all__ = ["determinant_map"]
-
-
-def _floats(values: object) -> tuple[float, ...]:
-    return tuple(float(v) for v in np.asarray(values, dtype=float).ravel())
 
 
 def determinant_map(
@@ -61,9 +57,9 @@ def determinant_map(
     mag = np.abs(d).max(axis=1, keepdims=True)  # one positive scale per k: signs kept
     mag = np.where(mag > 0, mag, 1.0)
     return DeterminantMap(
-        speed=_floats(u),
-        reduced_frequency=_floats(k),
-        real=tuple(_floats(row) for row in d.real / mag),
-        imag=tuple(_floats(row) for row in d.imag / mag),
+        speed=float_tuple(u),
+        reduced_frequency=float_tuple(k),
+        real=tuple(float_tuple(row) for row in d.real / mag),
+        imag=tuple(float_tuple(row) for row in d.imag / mag),
         points=tuple((float(p.speed), float(p.reduced_frequency)) for p in result.flutter_points),
     )

@@ -31,7 +31,7 @@ SPEED_SPAN = 2.5  # a k-method speed axis ends at this multiple of the highest o
 Floats = tuple[float, ...]
 
 
-def _floats(values: object) -> Floats:
+def float_tuple(values: object) -> Floats:
     return tuple(float(v) for v in np.asarray(values, dtype=float).ravel())
 
 
@@ -189,9 +189,9 @@ def vg_curves(
     branches = tuple(
         Curve(
             br.label,
-            _floats(br.speed),
-            _floats(br.damping),
-            _floats(br.frequency_hz),
+            float_tuple(br.speed),
+            float_tuple(br.damping),
+            float_tuple(br.frequency_hz),
             _stretches(np.asarray(br.frequency_hz, dtype=float), scale),
         )
         for br in result.branches
@@ -245,10 +245,14 @@ def mode_shapes(modes: Modes) -> ModeShapes:
     """The plot data of a set of modes."""
     return ModeShapes(
         modes.method,
-        _floats(modes.y),
+        float_tuple(modes.y),
         tuple(
             ModeCurve(
-                float(w), float(f), str(kind), _floats(modes.deflection[i]), _floats(modes.twist[i])
+                float(w),
+                float(f),
+                str(kind),
+                float_tuple(modes.deflection[i]),
+                float_tuple(modes.twist[i]),
             )
             for i, (w, f, kind) in enumerate(
                 zip(modes.frequency, modes.frequency_hz, modes.mode_type, strict=True)

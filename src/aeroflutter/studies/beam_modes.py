@@ -19,6 +19,7 @@ from aeroflutter.structure.solve import Method
 from aeroflutter.studies import data as study
 from aeroflutter.studies.beam_mode_notes import NOTES
 from aeroflutter.studies.references import builtin_path, builtin_toml
+from aeroflutter.studies.solved import percent_difference
 
 __all__ = [
     "BEAMS",
@@ -93,10 +94,6 @@ def _frequencies(case: WingCase, method: Method, elements: int, n: int = 1) -> A
     return compute_modes(case.wing, opts).frequency
 
 
-def _pct(a: float | None, b: float | None) -> float | None:
-    return None if a is None or b is None else 100.0 * (a - b) / b
-
-
 def _extras(thesis: dict[str, Any], ours: dict[str, dict[str, dict[str, float]]]) -> dict:
     """Study-wide values the notes quote beside each row's own."""
     uniform = _beam_data("uniform")
@@ -116,7 +113,9 @@ def _extras(thesis: dict[str, Any], ours: dict[str, dict[str, dict[str, float]]]
             _frequencies(load_beam_case("uniform", wide), "lumped-mass", lumped)[1]
         ),
         "uniform_timoshenko_bending_2": float(timo[1]),
-        "uniform_timoshenko_torsion_vs_bending_2_pct": _pct(float(timo[2]), float(timo[1])),
+        "uniform_timoshenko_torsion_vs_bending_2_pct": percent_difference(
+            float(timo[2]), float(timo[1])
+        ),
         "uniform_slenderness": uniform["wing"]["semi_span"] / uniform["wing"]["root"]["thickness"],
         "uniform_shear_effect": abs(ours["uniform"]["timoshenko"]["bending"] - eb_u["bending"])
         / eb_u["bending"],
@@ -125,19 +124,19 @@ def _extras(thesis: dict[str, Any], ours: dict[str, dict[str, dict[str, float]]]
         "uniform_plate_bending": eb_u["bending"] / np.sqrt(1.0 - nu**2),
         "tapered_eb_vs_timoshenko": (eb_t["bending"] - ours["tapered"]["timoshenko"]["bending"])
         / ours["tapered"]["timoshenko"]["bending"],
-        "tapered_thesis_eb_vs_timoshenko_pct": _pct(
+        "tapered_thesis_eb_vs_timoshenko_pct": percent_difference(
             thesis["tapered"]["euler-bernoulli"]["bending"],
             thesis["tapered"]["timoshenko"]["bending"],
         ),
         "tapered_thesis_timoshenko_bending": float(thesis["tapered"]["timoshenko"]["bending"]),
-        "tapered_lumped_vs_fe_pct": _pct(
+        "tapered_lumped_vs_fe_pct": percent_difference(
             ours["tapered"]["lumped-mass"]["bending"], eb_t["bending"]
         ),
-        "tapered_thesis_lumped_vs_fe_pct": _pct(
+        "tapered_thesis_lumped_vs_fe_pct": percent_difference(
             thesis["tapered"]["lumped-mass"]["bending"], eb_t["bending"]
         ),
         **{
-            f"{beam}_{method.replace('-', '_')}_{q}_thesis_vs_ours_pct": _pct(
+            f"{beam}_{method.replace('-', '_')}_{q}_thesis_vs_ours_pct": percent_difference(
                 thesis[beam][method][q], ours[beam][method][q]
             )
             for beam in ours
@@ -178,9 +177,9 @@ def modal_comparison_rows(beams: tuple[str, ...] = tuple(BEAMS)) -> list[ModalCo
                     "ours": value,
                     "thesis": t,
                     "reference": r,
-                    "thesis_vs_ours_pct": _pct(t, value),
-                    "ours_vs_exact_pct": _pct(value, exact),
-                    "thesis_vs_exact_pct": _pct(t, exact),
+                    "thesis_vs_ours_pct": percent_difference(t, value),
+                    "ours_vs_exact_pct": percent_difference(value, exact),
+                    "thesis_vs_exact_pct": percent_difference(t, exact),
                 }
                 rows.append(
                     ModalComparisonRow(

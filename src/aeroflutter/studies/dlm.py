@@ -14,7 +14,13 @@ from aeroflutter.pipeline.run import analysis_of
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.studies import data as study
 from aeroflutter.studies.references import builtin_csv, builtin_path, builtin_toml, nastran_pk
-from aeroflutter.studies.solved import critical_speed, flutter_rows, nastran_points, vg_plot
+from aeroflutter.studies.solved import (
+    critical_speed,
+    flutter_rows,
+    nastran_points,
+    percent_difference,
+    vg_plot,
+)
 from aeroflutter.studies.thesis_wings import agard_case_data, beam_case_data, with_lattice
 
 __all__ = ["AgardStudy", "BeamDlmStudy", "compute_agard", "compute_beam_dlm"]
@@ -110,8 +116,8 @@ def compute_beam_dlm(
             ("ours_bending", ours.modes[0].frequency),
             ("ours_torsion", ours.modes[1].frequency),
             ("at_nastran_speed", critical_speed(shifted)),
-            ("at_nastran_pct", _pct(critical_speed(shifted), reference)),
-            ("ours_pct", _pct(critical_speed(ours), reference)),
+            ("at_nastran_pct", percent_difference(critical_speed(shifted), reference)),
+            ("ours_pct", percent_difference(critical_speed(ours), reference)),
             ("nc", nc),
             ("ns", ns),
         )
@@ -123,10 +129,6 @@ def compute_beam_dlm(
         tuple(plots),
     )
     return study.StudyResult((section,), tuple(results))
-
-
-def _pct(value: float | None, reference: float) -> float | None:
-    return None if value is None else 100.0 * (value - reference) / reference
 
 
 @dataclass(frozen=True, slots=True)

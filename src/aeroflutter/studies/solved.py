@@ -14,8 +14,14 @@ __all__ = [
     "critical_speed",
     "flutter_rows",
     "nastran_points",
+    "percent_difference",
     "vg_plot",
 ]
+
+
+def percent_difference(value: float | None, reference: float | None) -> float | None:
+    """``100 (value - reference) / reference``; None when either is missing."""
+    return None if value is None or reference is None else 100.0 * (value - reference) / reference
 
 
 def critical_speed(analysis: Analysis) -> float | None:

@@ -23,13 +23,11 @@ from aeroflutter.studies.references import (
     agard_planform,
     agard_reference_semi_chord,
     builtin_toml,
-    nastran_pk,
 )
 
 __all__ = [
     "ASPECT_RATIOS",
     "CHAPTER4_BEAMS",
-    "NASTRAN_PK",
     "THICKNESS_RATIOS",
     "agard_case_data",
     "beam_case_data",
@@ -48,7 +46,6 @@ CHAPTER4_BEAMS = {  # reconstructed dimensions (m), docs/thesis-inputs.md
     "tapered": {"root": (1.0, 0.010), "tip": (0.5, 0.005)},
 }
 
-NASTRAN_PK = {beam: nastran_pk(beam) for beam in CHAPTER4_BEAMS}
 """The thesis's Nastran p-k flutter points (``thesis_chapter4_nastran.toml``)."""
 
 _SOLVER = {
