@@ -34,7 +34,14 @@ from aeroflutter.cli import _parser, main
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter import canonical_method, method_names
 
-CASE_FILES = ("agard445_m0901", "flap_3dof", "fung_2dof", "tapered_beam", "uniform_beam")
+CASE_FILES = (
+    "agard445_m0901",
+    "flap_3dof",
+    "fung_2dof",
+    "tapered_beam",
+    "uniform_beam",
+    "uniform_beam_aileron",
+)
 DECKS = ("bah_plane", "bah_plane_both_subcases", "pt145")  # nastran/decks.toml
 RUNNABLE = tuple(sorted(CASE_FILES + DECKS))
 TABLES = (

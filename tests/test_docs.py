@@ -33,11 +33,14 @@ SPANWISE = "<spanwise>"
 
 
 def _models_of(annotation: object) -> list[type[BaseModel]]:
-    """The pydantic models inside an annotation (``X | None``, ``Annotated[X, ...]``)."""
+    """The pydantic models inside an annotation (``X | None``, ``Annotated[X, ...]``,
+    ``list[X]``)."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return [annotation]
     origin = typing.get_origin(annotation)
     if origin is typing.Annotated:
+        return _models_of(typing.get_args(annotation)[0])
+    if origin is list:  # an array of tables, [[aero.surfaces]]
         return _models_of(typing.get_args(annotation)[0])
     if origin in (typing.Union, types.UnionType):
         return [m for arg in typing.get_args(annotation) for m in _models_of(arg)]

@@ -348,3 +348,9 @@ def test_missing_pynastran_is_a_clear_error(monkeypatch):
     monkeypatch.setitem(sys.modules, "pyNastran.bdf.bdf", None)
     with pytest.raises(CaseError, match=r"pip install aeroflutter\[nastran\]"):
         deck_text(builtin_case("uniform_beam"))
+
+
+def test_a_case_with_surfaces_is_refused_by_export(tmp_path):
+    deck = tmp_path / "aileron.bdf"
+    assert main(["export", "uniform_beam_aileron", str(deck)]) == 2
+    assert not deck.exists()

@@ -177,6 +177,30 @@ def _spanwise(lo: float, hi: float) -> st.SearchStrategy[Any]:
     return st.one_of(_positive(lo, hi), table)
 
 
+def _surface() -> st.SearchStrategy[dict[str, Any]]:
+    """A ``[[aero.surfaces]]`` table near a 1 m chord, 3 m span wing, sometimes a control."""
+    point = st.tuples(_positive(-0.5, 1.5), _positive(0.0, 4.0), _positive(-0.5, 0.5)).map(list)
+    hinge = st.fixed_dictionaries(
+        {"frequency": _positive(0.1, 50.0), "inertia": _positive(1e-4, 0.1)},
+        optional={"static_moment": _positive(-0.5, 0.5)},
+    )
+    return st.fixed_dictionaries(
+        {
+            "name": st.text(min_size=1, max_size=10),
+            "root_leading_edge": point,
+            "root_chord": _positive(0.05, 1.0),
+            "tip_leading_edge": point,
+            "tip_chord": _positive(0.05, 1.0),
+        },
+        optional={
+            "chordwise_boxes": st.integers(1, 4),
+            "spanwise_boxes": st.integers(1, 6),
+            "chordwise_spacing": st.sampled_from(["uniform", "cosine"]),
+            "hinge": hinge,
+        },
+    )
+
+
 def _wing_case() -> st.SearchStrategy[dict[str, Any]]:
     solid = st.fixed_dictionaries(
         {
@@ -245,6 +269,7 @@ def _wing_case() -> st.SearchStrategy[dict[str, Any]]:
             "reference_semi_chord": _positive(0.1, 1.0),
             "prandtl_glauert": st.booleans(),
             "lift_slope_factor": _positive(0.5, 1.5),
+            "surfaces": st.lists(_surface(), min_size=1, max_size=2),
         },
     )
     beam_wing = st.fixed_dictionaries(

@@ -35,6 +35,7 @@ from aeroflutter.cases.common import (
     solver_settings,
     validation_error_to_case_error,
 )
+from aeroflutter.cases.surfaces import LiftingSurface, box_fractions, lifting_surface
 from aeroflutter.cases.wing_schema import (
     AeroTable,
     PropertiesTable,
@@ -73,7 +74,8 @@ class AeroOptions:
     leading edge) and of the span (0 at the root): equal, cosine-spaced, or the case's own
     divisions (``chordwise_boxes`` and ``spanwise_boxes`` are their counts). ``k_table``:
     ``"fixed"`` (Qhh at the default table, extended on demand) or ``"adaptive"`` (a short
-    starting table refined at the flutter points until they no longer move)."""
+    starting table refined at the flutter points until they no longer move). ``surfaces``:
+    the ``[[aero.surfaces]]`` that replace the planform (empty: the planform's boxes)."""
 
     model: Literal["strip", "dlm"]
     chordwise_boxes: int
@@ -85,6 +87,7 @@ class AeroOptions:
     chordwise_fractions: tuple[float, ...] = ()
     spanwise_fractions: tuple[float, ...] = ()
     k_table: Literal["fixed", "adaptive"] = "fixed"
+    surfaces: tuple[LiftingSurface, ...] = ()
 
     def box_fractions(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
         """(chordwise, spanwise) fractions of the box edges, from 0 to 1."""
@@ -133,6 +136,9 @@ def reference_semi_chord(aero: AeroOptions, wing: WingProperties | None) -> floa
     if aero.planform is not None:
         p = aero.planform
         return 0.5 * (p.root_chord + REFERENCE_STATION * (p.tip_chord - p.root_chord))
+    if aero.surfaces:  # the first surface's, as for a planform
+        f = aero.surfaces[0]
+        return 0.5 * (f.root_chord + REFERENCE_STATION * (f.tip_chord - f.root_chord))
     if aero.model == "dlm":
         raise CaseError("aero.planform", "a doublet-lattice wing on modal data needs its planform")
     raise CaseError("wing", "strip theory needs the [wing] table (chord, elastic axis, mass)")
@@ -315,21 +321,11 @@ def _structure(s: StructureTable, base_dir: Path) -> StructureOptions:
 
 
 def _fractions(count: int, spacing: str, divisions: list[float] | None, *, tip: bool) -> Any:
-    """Box-edge fractions: the divisions given, else ``count`` equal or cosine-spaced boxes.
-
-    Cosine spacing clusters the edges where the loading changes fastest: chordwise at both
-    edges, ``(1 - cos(pi i / n)) / 2``; spanwise at the tip, ``sin(pi i / (2 n))``."""
+    """Box-edge fractions: the divisions given, else ``count`` equal or cosine-spaced boxes
+    (:func:`~aeroflutter.cases.surfaces.box_fractions`)."""
     if divisions is not None:
         return tuple(float(v) for v in divisions)
-    i = np.arange(count + 1) / count
-    if spacing == "uniform":
-        values = i
-    elif tip:
-        values = np.sin(0.5 * np.pi * i)
-    else:
-        values = 0.5 * (1.0 - np.cos(np.pi * i))
-    values[0], values[-1] = 0.0, 1.0
-    return tuple(float(v) for v in values)
+    return box_fractions(count, spacing, tip=tip)
 
 
 def _aero(a: AeroTable) -> AeroOptions:
@@ -349,6 +345,7 @@ def _aero(a: AeroTable) -> AeroOptions:
         chord,
         span,
         a.k_table,
+        tuple(lifting_surface(t) for t in a.surfaces or ()),
     )
 
 
@@ -359,6 +356,14 @@ PLANFORM_SPAN_TOLERANCE = 1e-6
 def _check_planform(aero: AeroOptions, wing: WingProperties | None) -> None:
     """A planform given beside a beam wing must span the same semi-span: the beam's modes
     are splined onto it and exist only over the beam."""
+    if aero.surfaces and aero.planform is not None:
+        raise CaseError(
+            "aero.surfaces", "give either [aero.planform] or [[aero.surfaces]], not both"
+        )
+    if aero.surfaces and aero.model != "dlm":
+        raise CaseError(
+            "aero.surfaces", 'only the doublet lattice uses surfaces: set [aero] model = "dlm"'
+        )
     p = aero.planform
     if p is None or wing is None:
         return

@@ -18,6 +18,7 @@ import numpy as np
 from pydantic import BeforeValidator, Field, field_validator, model_validator
 
 from aeroflutter.cases.common import CaseFileBase, StrictModel
+from aeroflutter.cases.surfaces import SurfaceTable
 
 __all__ = [
     "AeroTable",
@@ -150,6 +151,7 @@ class AeroTable(StrictModel):
         default=None, min_length=2, max_length=10_001, description="fractions from 0 to 1"
     )
     planform: PlanformTable | None = None
+    surfaces: list[SurfaceTable] | None = Field(default=None, min_length=1, max_length=100)
     reference_semi_chord: float | None = Field(default=None, gt=0.0, description="b_ref > 0")
     prandtl_glauert: bool = False
     lift_slope_factor: float = Field(
@@ -166,6 +168,15 @@ class AeroTable(StrictModel):
         ):
             raise ValueError(f"must increase strictly from 0 to 1, got {values}")
         return values
+
+    @field_validator("surfaces")
+    @classmethod
+    def _names_differ(cls, surfaces: list[SurfaceTable] | None) -> list[SurfaceTable] | None:
+        names = [s.name for s in surfaces or []]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise ValueError(f"every surface needs its own name, {repeated} repeat")
+        return surfaces
 
 
 class WingCaseFile(CaseFileBase):

@@ -339,9 +339,16 @@ def wing_deck(case: Any) -> BDF:
     Raises
     ------
     CaseError
-        A section case, a modal-data case, or pyNastran not installed.
+        A section case, a modal-data case, a case with ``[[aero.surfaces]]``, or pyNastran
+        not installed.
     """
     wing = beam_wing(case)
+    if case.aero.surfaces:
+        raise CaseError(
+            "aero.surfaces",
+            "an exported deck has one CAERO1 panel, the planform's: a case with "
+            "[[aero.surfaces]] is not exported",
+        )
     BDF, CaseControlDeck = _pynastran()
     elements = deck_elements(case)
     planform = deck_planform(case)

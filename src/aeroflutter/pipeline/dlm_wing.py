@@ -7,9 +7,11 @@ here each becomes a :class:`~aeroflutter.errors.CaseError` naming the case field
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import fields
 
 import numpy as np
+from numpy.typing import NDArray
 
 from aeroflutter.aero.dlm import (
     ADAPTIVE_K_VALUES,
@@ -20,19 +22,24 @@ from aeroflutter.aero.dlm import (
     Planform,
     ReducedFrequencyTable,
     dlm_system,
+    join_grids,
     quadrilateral_grid,
 )
 from aeroflutter.aero.spline import beam_surface, plate_spline
 from aeroflutter.aero.strip import interpolate_beam_shapes, numbered_mode_labels
+from aeroflutter.cases.modal_data import ModalData
 from aeroflutter.cases.wing import WingCase
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter.system import GeneralizedSystem
+from aeroflutter.pipeline.dlm_surfaces import hinge_box_motion, hinge_line, surface_grids
 from aeroflutter.pipeline.modes import modal_data, wing_modes
 from aeroflutter.pipeline.progress import progress_bar
 from aeroflutter.resources import aero_table_memory, check_memory, spline_memory
 from aeroflutter.structure.modes import Modes
 
 __all__ = ["dlm_wing_system", "wing_planform"]
+
+FloatArray = NDArray[np.float64]
 
 
 def wing_planform(case: WingCase) -> Planform:
@@ -102,50 +109,138 @@ def dlm_wing_system(
         raise _case_error(case, error) from None
 
 
+ModeField = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
+"""Points (n, 3) to each mode's vertical deflection and its streamwise slope, (n_modes, n)."""
+
+
+def _modal_field(data: ModalData, memory_limit: int | None, boxes: int) -> ModeField:
+    """The modal data's deflections carried anywhere by the infinite-plate spline in x-y."""
+    if memory_limit is not None:
+        check_memory(
+            [
+                spline_memory(data.points.shape[0], boxes),
+                aero_table_memory(data.frequency.size, boxes),
+            ],
+            memory_limit,
+        )
+
+    def field(points: FloatArray) -> tuple[FloatArray, FloatArray]:
+        g, gx = plate_spline(data.points, points[:, :2])
+        return data.deflection @ g.T, data.deflection @ gx.T
+
+    return field
+
+
+def _beam_field(case: WingCase, beam: Modes) -> ModeField:
+    """The beam's modes carried to points by rigid chords about its elastic axis (the
+    axis at ``elastic_axis`` semi-chords aft of the straight mid-chord line of
+    :func:`wing_planform`)."""
+    wing = case.wing
+    assert wing is not None
+    planform = wing_planform(case)
+    mid = 0.5 * planform.root_chord + planform.root_leading_edge_x
+
+    def field(points: FloatArray) -> tuple[FloatArray, FloatArray]:
+        y = points[:, 1]
+        outside = (y < -SPAN_TOLERANCE * wing.semi_span) | (
+            y > (1.0 + SPAN_TOLERANCE) * wing.semi_span
+        )
+        if np.any(outside):
+            raise CaseError(
+                "aero.surfaces",
+                f"a box lies at y = {float(y[outside][0]):.6g}, off the beam (y from 0 to "
+                f"[wing] semi_span = {wing.semi_span:g}): the beam's modes exist only over it",
+            )
+        props = wing.evaluate(y)
+        w, theta = interpolate_beam_shapes(beam, y)
+        return beam_surface(w, theta, mid + props.elastic_axis * props.semi_chord, points[:, 0])
+
+    return field
+
+
+SPAN_TOLERANCE = 1e-9
+"""Relative distance beyond the beam's ends at which a box still takes the end's motion."""
+
+
+def _hinge_columns(
+    case: WingCase, grids: list[PanelGrid], field: ModeField, n_modes: int
+) -> tuple[list[FloatArray], FloatArray, FloatArray, list[str]]:
+    """The box motions of each control surface's hinge (load, receiving, slope: each
+    (n_hinges, n_boxes)), the mass and stiffness coupling of wing modes and hinges
+    ((n_modes + n_hinges) square), and the hinge labels (:mod:`.dlm_surfaces`)."""
+    surfaces = case.aero.surfaces
+    hinged = [i for i, s in enumerate(surfaces) if s.hinge is not None]
+    n_boxes = sum(g.n_boxes for g in grids)
+    offsets = np.cumsum([0] + [g.n_boxes for g in grids])
+    motion = [np.zeros((len(hinged), n_boxes)) for _ in range(3)]
+    size = n_modes + len(hinged)
+    mass, stiffness = np.zeros((size, size)), np.zeros((size, size))
+    for row, i in enumerate(hinged):
+        surface, hinge = surfaces[i], surfaces[i].hinge
+        assert hinge is not None
+        boxes = slice(offsets[i], offsets[i + 1])
+        for target, values in zip(motion, hinge_box_motion(surface, grids[i]), strict=True):
+            target[row, boxes] = values
+        points, length = hinge_line(surface)
+        z, slope = field(points)
+        normal_z = float(grids[i].normal[0, 2])
+        j = n_modes + row
+        coupling = -normal_z * (hinge.static_moment * z + hinge.inertia * slope) @ length
+        mass[:n_modes, j] = mass[j, :n_modes] = coupling
+        mass[j, j] = hinge.inertia * float(length.sum())
+        stiffness[j, j] = mass[j, j] * (2.0 * np.pi * hinge.frequency_hz) ** 2
+    labels = [f"{surfaces[i].name} hinge" for i in hinged]
+    return motion, mass, stiffness, labels
+
+
+def _check_hinge_inertia(case: WingCase, mass: FloatArray, generalized_mass: FloatArray) -> None:
+    """Each hinge's inertia must exceed what its static moment couples into the wing's
+    modes (``M_dd - sum_i M_id^2 / m_i > 0``), or no mass can carry that static moment."""
+    n = generalized_mass.size
+    hinged = [i for i, s in enumerate(case.aero.surfaces) if s.hinge is not None]
+    for row, i in enumerate(hinged):
+        j = n + row
+        coupling = mass[:n, j]
+        if mass[j, j] - float(coupling**2 @ (1.0 / generalized_mass)) <= 0.0:
+            raise CaseError(
+                f"aero.surfaces[{i}].hinge.static_moment",
+                f"{case.aero.surfaces[i].name}: too large for its inertia (the mass matrix is "
+                "not positive definite): a control of mass m per length has "
+                "static_moment^2 <= m inertia",
+            )
+
+
 def _dlm_wing_system(
     case: WingCase, memory_limit: int | None, given: Modes | None
 ) -> GeneralizedSystem:
     if case.flow.density is None:
         raise CaseError("flow.density", "a wing case needs the air density (> 0)")
-    planform = wing_planform(case)
-    grid = _grid(case, planform)
-    load, receiving = grid.load_points[:, :2], grid.receiving_points[:, :2]
+    if case.aero.surfaces:
+        grids = surface_grids(case.aero.surfaces)
+    else:
+        grids = [_grid(case, wing_planform(case))]
+    grid = join_grids(*grids) if len(grids) > 1 else grids[0]
     if case.structure.method == "modal":
         data = modal_data(case)
-        if memory_limit is not None:
-            boxes = grid.area.size
-            check_memory(
-                [
-                    spline_memory(data.points.shape[0], boxes),
-                    aero_table_memory(data.frequency.size, boxes),
-                ],
-                memory_limit,
-            )
-        g_load, _ = plate_spline(data.points, load)
-        g_recv, gx_recv = plate_spline(data.points, receiving)
-        modes = BoxModes(
-            data.deflection @ g_load.T, data.deflection @ g_recv.T, data.deflection @ gx_recv.T
-        )
-        gm, omega = data.generalized_mass, data.frequency
-        labels, types = numbered_mode_labels(data.mode_type), data.mode_type
+        field = _modal_field(data, memory_limit, grid.n_boxes)
+        gm, omega, kinds = data.generalized_mass, data.frequency, data.mode_type
     elif case.wing is None:
         raise CaseError("wing", "beam modes need the [wing] table")
     else:
         beam = wing_modes(case) if given is None else given
-        props_load = case.wing.evaluate(load[:, 1])
-        props_recv = case.wing.evaluate(receiving[:, 1])
-        mid = 0.5 * planform.root_chord + planform.root_leading_edge_x  # straight mid-chord
-        w_l, t_l = interpolate_beam_shapes(beam, load[:, 1])
-        w_r, t_r = interpolate_beam_shapes(beam, receiving[:, 1])
-        z_l, _ = beam_surface(
-            w_l, t_l, mid + props_load.elastic_axis * props_load.semi_chord, load[:, 0]
-        )
-        z_r, s_r = beam_surface(
-            w_r, t_r, mid + props_recv.elastic_axis * props_recv.semi_chord, receiving[:, 0]
-        )
-        modes = BoxModes(z_l, z_r, s_r)
-        gm, omega = beam.generalized_mass, beam.frequency
-        labels, types = numbered_mode_labels(beam.mode_type), beam.mode_type
+        field = _beam_field(case, beam)
+        gm, omega, kinds = beam.generalized_mass, beam.frequency, beam.mode_type
+    normal_z = grid.normal[:, 2]
+    z_load, _ = field(grid.load_points)
+    z_recv, slope_recv = field(grid.receiving_points)
+    motion = [normal_z * z_load, normal_z * z_recv, normal_z * slope_recv]
+    hinge_motion, mass, stiffness, hinge_labels = _hinge_columns(case, grids, field, gm.size)
+    modes = BoxModes(*(np.vstack([m, h]) for m, h in zip(motion, hinge_motion, strict=True)))
+    mass[: gm.size, : gm.size] += np.diag(gm)
+    stiffness[: gm.size, : gm.size] += np.diag(gm * omega**2)
+    _check_hinge_inertia(case, mass, gm)
+    labels = (*numbered_mode_labels(kinds), *hinge_labels)
+    types = (*kinds, *("flap",) * len(hinge_labels))
     options = DLMOptions()
     if case.aero.k_table == "adaptive":
         options = DLMOptions(k_table=ReducedFrequencyTable(ADAPTIVE_K_VALUES))
@@ -154,8 +249,8 @@ def _dlm_wing_system(
         return dlm_system(
             grid,
             modes,
-            mass=np.diag(gm),
-            stiffness=np.diag(gm * omega**2),
+            mass=mass,
+            stiffness=stiffness,
             density=case.flow.density,
             mach=case.flow.mach,
             reference_semi_chord=case.reference_semi_chord,
