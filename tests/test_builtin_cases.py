@@ -227,7 +227,7 @@ def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentP
 def test_every_argument_of_every_command_has_help(capsys):
     parser = _parser()
     commands = _subparsers(parser)
-    assert set(commands) == {"run", "modes", "compare", "export", "cases", "reproduce"}
+    assert set(commands) == {"run", "modes", "compare", "export", "cases", "sweep", "reproduce"}
     for name, command in {"": parser, **commands}.items():
         for action in command._actions:
             assert action.help and action.help.strip(), (name, action.dest)

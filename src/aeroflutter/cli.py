@@ -1,5 +1,5 @@
-"""Command line: ``aeroflutter run``, ``modes``, ``compare``, ``export``, ``cases`` and
-``reproduce``.
+"""Command line: ``aeroflutter run``, ``modes``, ``compare``, ``export``, ``cases``,
+``sweep`` and ``reproduce``.
 
 Exit codes: 0 success (also when no flutter is found in range), 2 invalid
 input or arguments (one message on stderr naming the field, no traceback), 1 internal
@@ -26,6 +26,7 @@ from aeroflutter.flutter.registry import METHOD_ALIASES, canonical_method, metho
 from aeroflutter.report.json_text import strict_json
 from aeroflutter.report.output_folder import check_output_folder, staged_output
 from aeroflutter.resources import MEMORY_LIMIT_VARIABLE, check_memory, memory_limit
+from aeroflutter.sweep.command import add_sweep_parser, sweep_command
 
 __all__ = ["main"]
 
@@ -167,6 +168,7 @@ def _parser() -> argparse.ArgumentParser:
         metavar=("NAME", "DIR"),
         help="write built-in case NAME and its data files into folder DIR (never overwrites)",
     )
+    add_sweep_parser(sub, _EPILOG)
     rep = sub.add_parser(
         "reproduce",
         help="every thesis case, with references, into a report",
@@ -472,6 +474,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "export": _export,
         "cases": _cases,
         "reproduce": _reproduce,
+        "sweep": sweep_command,
     }
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):

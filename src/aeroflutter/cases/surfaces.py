@@ -114,8 +114,8 @@ def box_fractions(count: int, spacing: str, *, tip: bool) -> tuple[float, ...]:
     Cosine spacing clusters the edges where the loading changes fastest: chordwise at both
     edges, ``(1 - cos(pi i / n)) / 2``; spanwise at the tip, ``sin(pi i / (2 n))``.
 
-    >>> box_fractions(2, "cosine", tip=False)
-    (0.0, 0.5, 1.0)
+    >>> [round(f, 12) for f in box_fractions(4, "cosine", tip=False)]
+    [0.0, 0.146446609407, 0.5, 0.853553390593, 1.0]
     """
     i = np.arange(count + 1) / count
     if spacing == "uniform":

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -37,6 +40,72 @@ _TEXT = (
     "checks the two solvers against each other: p-k against the k-method."
 )
 _COUNTS = "Effect of more assumed modes: each against {n} bending + {n} torsion mode."
+_STUDY = (
+    "The same wings run again as a parametric study (aeroflutter sweep) on a Dask "
+    "LocalCluster of {workers} worker processes: the axes are the aspect ratio "
+    "(semi-span = AR x chord / 2) and the thickness ratio (root and tip thickness), k and "
+    "p-k on each. The rows are read back from the study's Parquet file and checked "
+    "against the serial runs above; the speed map is drawn from the Parquet file."
+)
+STUDY_WORKERS = 2
+"""Worker processes of the chapter's study."""
+
+
+def _nine_wing_study(spec: NineWingStudy, base: int) -> Any:
+    """Run the nine wings as a study on a LocalCluster; its Parquet rows as a table."""
+    from aeroflutter.sweep.engine import run_study
+    from aeroflutter.sweep.store import ResultStore
+    from aeroflutter.sweep.study import parse_study
+
+    data = {
+        "kind": "study",
+        "name": "Chapter 3: nine strip-theory wings",
+        "base": "nine_wing_case_data",
+        "methods": ["k", "pk"],
+        "axes": [
+            {
+                "name": "aspect ratio",
+                "fields": {"wing.semi_span": 0.5},  # chord 1 m: l = AR c / 2
+                "values": list(spec.aspect_ratios),
+            },
+            {
+                "name": "thickness ratio",
+                "fields": {"wing.root.thickness": 1.0, "wing.tip.thickness": 1.0},
+                "values": list(spec.thickness_ratios),
+            },
+        ],
+    }
+    document = nine_wing_case_data(1.0, 0.01, bending=base, torsion=base)
+    with tempfile.TemporaryDirectory(prefix="aeroflutter-chapter3-") as folder:
+        sweep = parse_study(data, study_dir=Path(folder), base_document=document)
+        run_study(sweep, Path(folder) / "study", workers=STUDY_WORKERS)
+        return ResultStore(sweep, Path(folder) / "study").table().to_pylist()
+
+
+def _study_rows(
+    spec: NineWingStudy, base: int, serial: dict[tuple[float, float, str], float | None]
+) -> tuple[list[study.Row], np.ndarray]:
+    """The study's flutter speeds against the serial ones, and its p-k speed map."""
+    rows, speed_map = [], np.full((len(spec.aspect_ratios), len(spec.thickness_ratios)), np.nan)
+    for row in _nine_wing_study(spec, base):
+        ar, tr, method = row["aspect ratio"], row["thickness ratio"], row["method"]
+        speed = row["flutter_speed"]
+        if method == "pk" and speed is not None:
+            i, j = spec.aspect_ratios.index(ar), spec.thickness_ratios.index(tr)
+            speed_map[i, j] = speed
+        rows.append(
+            study.Row(
+                f"AR {ar:g}, TR {tr:g}",
+                f"{'p-k' if method == 'pk' else 'k-method'} flutter speed [m/s], Dask study",
+                serial[(ar, tr, method)],
+                None,
+                speed,
+                role="cross-check",
+                against="serial run",
+                tolerance=study.tolerance(spec.tolerances, "study"),
+            )
+        )
+    return rows, speed_map
 
 
 def compute_nine_wings(
@@ -47,10 +116,10 @@ def compute_nine_wings(
     count_rows: list[study.Row] = []
     plots = []
     results = []
-    speed_map = np.full((len(spec.aspect_ratios), len(spec.thickness_ratios)), np.nan)
+    serial_speeds: dict[tuple[float, float, str], float | None] = {}
     base, *more_counts = spec.mode_counts
-    for i, ar in enumerate(spec.aspect_ratios):
-        for j, tr in enumerate(spec.thickness_ratios):
+    for ar in spec.aspect_ratios:
+        for tr in spec.thickness_ratios:
             case = parse_case(nine_wing_case_data(ar, tr, bending=base, torsion=base))
             progress(f"  {case.name}: k and p-k")
             k_run = run_case(case, method="k")
@@ -59,7 +128,7 @@ def compute_nine_wings(
             results.append((f"chapter3/{tag}/k", analysis_to_json(k_run)))
             results.append((f"chapter3/{tag}/pk", analysis_to_json(pk_run)))
             u_k, u_pk = critical_speed(k_run), critical_speed(pk_run)
-            speed_map[i, j] = np.nan if u_pk is None else u_pk
+            serial_speeds[(ar, tr, "k")], serial_speeds[(ar, tr, "pk")] = u_k, u_pk
             methods = study.tolerance(spec.tolerances, "methods")
             rows += flutter_rows(
                 case.name,
@@ -93,9 +162,10 @@ def compute_nine_wings(
                         tolerance=study.tolerance(spec.tolerances, "mode_count"),
                     )
                 )
+    study_rows, speed_map = _study_rows(spec, base, serial_speeds)
     speed_plot = study.MapPlot(
         "chapter3_map.png",
-        "p-k flutter speed [m/s], strip theory",
+        "p-k flutter speed [m/s], strip theory (from the Dask study's Parquet file)",
         tuple(tuple(float(v) for v in row) for row in speed_map),
         tuple(spec.aspect_ratios),
         tuple(spec.thickness_ratios),
@@ -113,6 +183,12 @@ def compute_nine_wings(
             ),
             study.Section(
                 "Chapter 3: number of modes", (_COUNTS,), (("n", base),), tuple(count_rows)
+            ),
+            study.Section(
+                "Chapter 3: the nine wings as a Dask study",
+                (_STUDY,),
+                (("workers", STUDY_WORKERS),),
+                tuple(study_rows),
             ),
         ),
         tuple(results),

@@ -1,0 +1,274 @@
+"""Run a study on Dask: batches of cases to the workers, rows to Parquet as they finish.
+
+- **The client.** A ``dask.distributed`` LocalCluster of worker processes by default (one
+  thread each; BLAS, OpenMP and numba threads 1), or an existing scheduler
+  (``scheduler="tcp://host:8786"``), or a client the caller made.
+- **Batches.** Cases go in batches (:func:`batch_size`), so that the scheduler's
+  overhead stays small against a section's milliseconds. At most
+  :data:`IN_FLIGHT_PER_WORKER` batches per worker are out at once: the client's memory
+  stays flat however long the study.
+- **Validation on the client.** Each case is validated with the case schema before it is
+  submitted; an invalid case is stored with its message and never sent.
+- **Resume.** Cases already in the folder (by id) are skipped.
+- **Fault tolerance.** A batch whose worker dies is rerun by Dask on another worker
+  (``distributed.scheduler.allowed-failures``, the study's ``retries``; on a LocalCluster
+  each worker holds one task at a time, ``worker-saturation`` 1, so that a death counts
+  against the task that caused it only). A batch that has
+  killed workers that many times is split into single cases, rerun, and a case that
+  still kills its worker is stored as failed. Each case is stored once: a batch's rows are
+  written when its result arrives, and a result arrives once.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from collections.abc import Callable, Iterator
+from contextlib import ExitStack
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from aeroflutter.cases.loader import parse_case
+from aeroflutter.errors import CaseError
+from aeroflutter.sweep.cases import StudyCase, case_document, check_fields, study_cases
+from aeroflutter.sweep.store import ResultStore, check_folder
+from aeroflutter.sweep.study import Study
+from aeroflutter.sweep.worker import RESULT_FIELDS, run_batch
+
+__all__ = [
+    "IN_FLIGHT_PER_WORKER",
+    "Progress",
+    "StudyRun",
+    "batch_size",
+    "run_study",
+    "study_client",
+]
+
+IN_FLIGHT_PER_WORKER = 4
+"""Batches submitted ahead per worker."""
+
+Progress = Callable[[int, int, int], None]
+"""``progress(done, failed, total)`` after each batch (cases of this run)."""
+
+
+@dataclass(frozen=True, slots=True)
+class StudyRun:
+    """What one run of a study did: cases in the study, already stored (skipped),
+    computed now, by status; the run's wall time and workers."""
+
+    total: int
+    skipped: int
+    computed: int
+    statuses: dict[str, int]
+    seconds: float
+    workers: int
+
+    @property
+    def rate(self) -> float:
+        """Cases computed per second."""
+        return self.computed / self.seconds if self.seconds > 0 else 0.0
+
+
+def batch_size(study: Study, pending: int, workers: int) -> int:
+    """The study's ``batch_size``, else about ten batches per worker, 1 to 200 cases."""
+    if study.batch_size is not None:
+        return study.batch_size
+    return max(1, min(200, pending // max(10 * workers, 1)))
+
+
+def study_client(
+    stack: ExitStack, *, workers: int | None, scheduler: str | None, retries: int
+) -> Any:
+    """A Dask client: on ``scheduler``, else on a new LocalCluster of ``workers`` processes
+    (default: the machine's cores). Closed with ``stack``."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            return stack.enter_context(Client(scheduler, timeout=30))
+        except (OSError, TimeoutError) as error:
+            raise CaseError("--scheduler", f"cannot reach {scheduler}: {error}") from None
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    environ.update(OMP_NUM_THREADS=1, MKL_NUM_THREADS=1, OPENBLAS_NUM_THREADS=1)
+    environ["NUMBA_NUM_THREADS"] = 1
+    stack.enter_context(
+        dask.config.set(
+            {
+                "distributed.scheduler.allowed-failures": retries,
+                # one task at a time on each worker: a worker's death then counts against
+                # the task it was running only, never against one queued behind it
+                "distributed.scheduler.worker-saturation": 1.0,
+                "distributed.nanny.pre-spawn-environ": environ,
+            }
+        )
+    )
+    cluster = stack.enter_context(
+        LocalCluster(
+            n_workers=workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",  # any free port: never clashes with another cluster
+            silence_logs=logging.ERROR,
+        )
+    )
+    return stack.enter_context(Client(cluster))
+
+
+def _validated(
+    study: Study, cases: list[StudyCase]
+) -> tuple[list[tuple[str, str, dict[str, Any]]], list[dict[str, Any]]]:
+    """The batch to submit, and the rows of the cases that fail validation."""
+    batch, invalid = [], []
+    for case in cases:
+        try:
+            document = case_document(study, case)
+            parse_case(document, base_dir=study.base_dir)
+        except CaseError as error:
+            invalid.append(
+                {"case_id": case.case_id, **dict.fromkeys(RESULT_FIELDS)}
+                | {"status": "invalid", "error": str(error), "seconds": 0.0}
+            )
+            continue
+        batch.append((case.case_id, case.method, document))
+    return batch, invalid
+
+
+def _row(study: Study, case: StudyCase, result: dict[str, Any]) -> dict[str, Any]:
+    inputs = {axis.name: v for axis, v in zip(study.axes, case.values, strict=True)}
+    return {"case_index": case.index, **inputs, "method": case.method, **result}
+
+
+def _chunks(cases: Iterator[StudyCase], size: int) -> Iterator[list[StudyCase]]:
+    chunk: list[StudyCase] = []
+    for case in cases:
+        chunk.append(case)
+        if len(chunk) == size:
+            yield chunk
+            chunk = []
+    if chunk:
+        yield chunk
+
+
+class _Runner:
+    """The client side of one run: submits batches, stores what comes back."""
+
+    def __init__(self, study: Study, store: ResultStore, client: Any, pending: int) -> None:
+        from distributed import as_completed
+
+        self.study, self.store, self.client, self.pending = study, store, client, pending
+        self.workers = max(len(client.scheduler_info().get("workers", {})), 1)
+        self.files = client.scatter([study.files], broadcast=True)[0] if study.files else {}
+        self.running = as_completed()
+        self.cases_of: dict[Any, list[StudyCase]] = {}
+        self.statuses: dict[str, int] = {}
+        self.computed = self.batches = 0
+        self.progress: Progress | None = None
+        self.after_batch: Callable[[int], None] | None = None
+
+    def store_rows(self, rows: list[dict[str, Any]], cases: list[StudyCase]) -> None:
+        by_id = {c.case_id: c for c in cases}
+        full = [_row(self.study, by_id[r["case_id"]], r) for r in rows]
+        self.store.append(full)
+        for r in full:
+            self.statuses[r["status"]] = self.statuses.get(r["status"], 0) + 1
+        self.computed += len(full)
+        self.batches += 1
+        if self.progress is not None:
+            failed = self.statuses.get("failed", 0) + self.statuses.get("invalid", 0)
+            self.progress(self.computed, failed, self.pending)
+        if self.after_batch is not None:
+            self.after_batch(self.batches)
+
+    def submit(self, cases: list[StudyCase], batch: list[tuple[str, str, dict[str, Any]]]) -> None:
+        future = self.client.submit(run_batch, batch, self.files, pure=False)
+        self.cases_of[future] = cases
+        self.running.add(future)
+
+    def submit_next(self, chunks: Iterator[list[StudyCase]]) -> bool:
+        """Validate the next chunk and submit its valid cases; False when none is left."""
+        for chunk in chunks:
+            batch, invalid = _validated(self.study, chunk)
+            if invalid:
+                ids = {r["case_id"] for r in invalid}
+                self.store_rows(invalid, [c for c in chunk if c.case_id in ids])
+            if batch:
+                submitted = {b[0] for b in batch}
+                self.submit([c for c in chunk if c.case_id in submitted], batch)
+                return True
+        return False
+
+    def failed(self, future: Any, cases: list[StudyCase]) -> None:
+        """A batch that raised (its workers died ``retries`` times): rerun its cases one
+        by one; a single case that fails so is stored as failed."""
+        error = future.exception()
+        if len(cases) > 1:
+            for case in cases:
+                document = case_document(self.study, case)
+                self.submit([case], [(case.case_id, case.method, document)])
+            return
+        name = type(error).__name__
+        message = (
+            f"killed every worker that ran it, as often as the scheduler allows ({name}: {error})"
+            if name == "KilledWorker"
+            else f"{name}: {error}"
+        )
+        row = {"case_id": cases[0].case_id, **dict.fromkeys(RESULT_FIELDS)}
+        self.store_rows([row | {"status": "failed", "error": message}], cases)
+
+    def run(self, chunks: Iterator[list[StudyCase]]) -> None:
+        for _ in range(IN_FLIGHT_PER_WORKER * self.workers):
+            if not self.submit_next(chunks):
+                break
+        for future in self.running:
+            cases = self.cases_of.pop(future)
+            if future.status == "finished":
+                self.store_rows(future.result(), cases)
+            else:
+                self.failed(future, cases)
+            future.release()
+            self.submit_next(chunks)
+
+
+def run_study(
+    study: Study,
+    out: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    client: Any = None,
+    progress: Progress | None = None,
+    after_batch: Callable[[int], None] | None = None,
+) -> StudyRun:
+    """Run the study's cases not yet stored in ``out``; their rows go to Parquet.
+
+    ``progress(done, failed, pending)`` follows the stored batches; ``after_batch(n)`` is
+    called after the n-th (an interruption hook: raising from it stops the run, with what
+    is stored kept).
+    """
+    start = time.perf_counter()
+    check_fields(study)
+    done = ResultStore(study, out).stored_ids() if check_folder(study, Path(out)) else set()
+    everything = sum(1 for _ in study_cases(study))
+    pending = sum(1 for c in study_cases(study) if c.case_id not in done)
+    if pending == 0:
+        return StudyRun(everything, everything, 0, {}, time.perf_counter() - start, 0)
+    with ExitStack() as stack:
+        if client is None:
+            client = study_client(
+                stack, workers=workers, scheduler=scheduler, retries=study.retries
+            )
+        runner = _Runner(study, ResultStore(study, out), client, pending)  # out made now
+        runner.progress, runner.after_batch = progress, after_batch
+        size = batch_size(study, pending, runner.workers)
+        runner.run(_chunks((c for c in study_cases(study) if c.case_id not in done), size))
+    return StudyRun(
+        total=everything,
+        skipped=everything - pending,
+        computed=runner.computed,
+        statuses=runner.statuses,
+        seconds=time.perf_counter() - start,
+        workers=runner.workers,
+    )

@@ -1,0 +1,81 @@
+"""What a worker runs: a batch of case documents, each solved into one result row.
+
+Workers get plain data: the case documents (parsed TOML) and the contents of the files
+the base case names, which each batch writes to a temporary folder of its own. A worker
+never opens a path on the client's disk. Every failure of one case becomes its row's
+``error``; a batch never raises for a case.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import tempfile
+import time
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from aeroflutter.cases.loader import parse_case
+from aeroflutter.errors import CaseError, NumericalRangeError
+from aeroflutter.pipeline import run_case
+
+__all__ = ["RESULT_FIELDS", "run_batch", "solve_case"]
+
+RESULT_FIELDS = (
+    "status",
+    "flutter_speed",
+    "flutter_frequency_hz",
+    "reduced_frequency",
+    "divergence_speed",
+    "error",
+    "seconds",
+    "worker",
+)
+"""What a worker returns for each case, beside its ``case_id``."""
+
+
+def solve_case(document: dict[str, Any], method: str, base_dir: Path) -> dict[str, Any]:
+    """Solve one case; its row of :data:`RESULT_FIELDS` (status ``"ok"``, ``"no flutter"``
+    or ``"failed"`` with the error message)."""
+    start = time.perf_counter()
+    row: dict[str, Any] = dict.fromkeys(RESULT_FIELDS)
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            analysis = run_case(parse_case(document, base_dir=base_dir), method=method)
+        result = analysis.result
+        critical = result.critical
+        row["divergence_speed"] = result.divergence_speed
+        if critical is None:
+            row["status"] = "no flutter"
+        else:
+            row["status"] = "ok"
+            row["flutter_speed"] = float(critical.speed)
+            row["flutter_frequency_hz"] = float(critical.frequency / (2.0 * np.pi))
+            row["reduced_frequency"] = float(critical.reduced_frequency)
+    except (CaseError, NumericalRangeError, np.linalg.LinAlgError, ValueError) as error:
+        row["status"], row["error"] = "failed", str(error)
+    except Exception as error:  # noqa: BLE001 - one case's failure is its row, never the study's
+        row["status"], row["error"] = "failed", f"{type(error).__name__}: {error}"
+    row["seconds"] = time.perf_counter() - start
+    row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    return row
+
+
+def run_batch(
+    batch: list[tuple[str, str, dict[str, Any]]], files: dict[str, bytes]
+) -> list[dict[str, Any]]:
+    """Solve a batch of ``(case_id, method, document)``; one row per case, in order."""
+    with tempfile.TemporaryDirectory(prefix="aeroflutter-batch-") as folder:
+        base_dir = Path(folder)
+        for name, data in files.items():
+            path = base_dir / name
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(data)
+        return [
+            {"case_id": case_id, **solve_case(document, method, base_dir)}
+            for case_id, method, document in batch
+        ]

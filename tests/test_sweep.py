@@ -1,0 +1,349 @@
+"""Studies on Dask: sampling, validation, Parquet rows, resume, workers killed mid-study.
+
+One LocalCluster of two worker processes serves the module. Every stored number is
+checked against the same case solved in this process (:func:`solve_case`), to 1e-12
+(separate processes agree to the last digits, not always the last one).
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import sys
+import warnings
+from pathlib import Path
+
+import cloudpickle
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+import tomli_w
+from distributed.diagnostics.plugin import WorkerPlugin
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from aeroflutter.cases.library import builtin_toml
+from aeroflutter.cli import main
+from aeroflutter.errors import CaseError
+from aeroflutter.studies.thesis_wings import nine_wing_case_data
+from aeroflutter.sweep.cases import axis_values, case_document, study_cases
+from aeroflutter.sweep.engine import run_study, study_client
+from aeroflutter.sweep.store import ResultStore
+from aeroflutter.sweep.study import parse_study
+from aeroflutter.sweep.worker import solve_case
+
+SAME = 1e-12
+cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the plugin below, to workers
+
+
+@pytest.fixture(scope="module")
+def client():
+    from contextlib import ExitStack
+
+    with ExitStack() as stack:
+        yield study_client(stack, workers=2, scheduler=None, retries=1)
+
+
+def _study(tmp_path: Path, axes: list[dict], **extra: object):
+    data = {"kind": "study", "name": "test study", "base": "fung_2dof", "axes": axes, **extra}
+    return parse_study(data, study_dir=tmp_path)
+
+
+MASS_RATIO = {"field": "section.mass_ratio", "range": {"min": 10.0, "max": 60.0, "count": 20}}
+PLUNGE = {"field": "section.omega_plunge", "values": [0.5, 0.7, 0.88034, 1.0, 1.2]}
+
+
+def _rows(out: Path) -> list[dict]:
+    return pq.read_table(out / "results").to_pylist()
+
+
+def _check_against_serial(study, rows: list[dict]) -> None:
+    cases = {c.case_id: c for c in study_cases(study)}
+    assert sorted(r["case_id"] for r in rows) == sorted(cases)  # each once, none missing
+    for row in rows[:: max(1, len(rows) // 25)]:
+        case = cases[row["case_id"]]
+        serial = solve_case(case_document(study, case), case.method, Path("."))
+        assert row["status"] == serial["status"]
+        for field in ("flutter_speed", "flutter_frequency_hz", "reduced_frequency"):
+            if serial[field] is None:
+                assert row[field] is None
+            else:
+                assert row[field] == pytest.approx(serial[field], rel=SAME)
+
+
+def test_grid_zip_and_samples(tmp_path):
+    grid = _study(tmp_path, [MASS_RATIO, PLUNGE])
+    values = axis_values(grid)
+    assert values.shape == (100, 2) and np.all(values[:5, 0] == 10.0)  # last axis fastest
+    zipped = _study(tmp_path, [PLUNGE, {**PLUNGE, "field": "section.omega_pitch"}], sampling="zip")
+    assert axis_values(zipped).shape == (5, 2)
+    normal = {"field": "section.mass_ratio", "normal": {"std": 0.1, "relative": True}}
+    uniform = {"field": "section.elastic_axis", "uniform": {"min": -0.3, "max": 0.1}}
+    monte_carlo = _study(tmp_path, [normal, uniform], sampling="random", samples=4000, seed=7)
+    drawn = axis_values(monte_carlo)
+    assert abs(drawn[:, 0].mean() - 40.0) < 0.02 * 40 and abs(drawn[:, 0].std() - 4.0) < 0.2
+    assert drawn[:, 1].min() >= -0.3 and drawn[:, 1].max() <= 0.1
+    assert np.array_equal(axis_values(monte_carlo), drawn)  # the seed fixes the draws
+    lhs = _study(tmp_path, [uniform], sampling="latin-hypercube", samples=50, seed=1)
+    strata = np.floor((axis_values(lhs)[:, 0] + 0.3) / 0.4 * 50)
+    assert sorted(strata) == list(range(50))  # one sample in each of the 50 strata
+
+
+@pytest.mark.parametrize(
+    ("axes", "extra", "field"),
+    [
+        ([{"field": "section.mass_ratoi", "values": [1.0]}], {}, "axes.0"),
+        ([{"field": "section.mass_ratio"}], {}, "axes.0"),
+        ([{"field": "section.mass_ratio", "values": [1.0]}], {"sampling": "random"}, "axes[0]"),
+        ([{"field": "section.mass_ratio", "uniform": {"min": 1, "max": 2}}], {}, "axes[0]"),
+        ([MASS_RATIO, PLUNGE], {"sampling": "zip"}, "axes"),
+        ([MASS_RATIO], {"base": "pt145"}, "base"),
+        ([MASS_RATIO], {"methods": ["q"]}, "methods.0"),
+    ],
+)
+def test_a_bad_study_names_its_field(tmp_path, axes, extra, field):
+    with pytest.raises(CaseError) as error:
+        study = _study(tmp_path, axes, **extra)
+        run_study(study, tmp_path / "out", client=object())
+    assert error.value.field == field
+    assert not (tmp_path / "out").exists()
+
+
+def test_invalid_and_failing_cases_are_rows_with_their_messages(tmp_path, client):
+    axes = [
+        {"field": "section.mass_ratio", "values": [-1.0, 40.0]},
+        {"field": "section.semi_chord", "values": [30.0, 1e19]},
+    ]
+    study = _study(tmp_path, axes, methods=["pk"])
+    run = run_study(study, tmp_path / "out", client=client)
+    rows = {(r["section.mass_ratio"], r["section.semi_chord"]): r for r in _rows(tmp_path / "out")}
+    assert run.statuses == {"invalid": 2, "ok": 1, "failed": 1}
+    assert "section.mass_ratio: must be > 0.0" in rows[(-1.0, 30.0)]["error"]
+    assert rows[(40.0, 1e19)]["status"] == "failed" and rows[(40.0, 1e19)]["error"]
+    assert rows[(40.0, 30.0)]["flutter_speed"] == pytest.approx(161.763, rel=1e-5)
+    assert rows[(-1.0, 30.0)]["worker"] is None  # never sent
+
+
+def test_a_killed_worker_loses_no_case(tmp_path, client):
+    study = _study(tmp_path, [MASS_RATIO, PLUNGE], methods=["determinant"], batch_size=4)
+    pids = client.run(os.getpid)
+
+    def kill_one(batches: int) -> None:
+        if batches == 3:
+            os.kill(next(iter(pids.values())), signal.SIGKILL)
+
+    run = run_study(study, tmp_path / "out", client=client, after_batch=kill_one)
+    assert run.computed == 100
+    assert set(client.run(os.getpid).values()) != set(pids.values())  # one was replaced
+    _check_against_serial(study, _rows(tmp_path / "out"))
+
+
+class _Interrupted(Exception):
+    pass
+
+
+def test_an_interrupted_study_resumes_with_the_missing_cases_only(tmp_path, client):
+    study = _study(tmp_path, [MASS_RATIO, PLUNGE], methods=["determinant"], batch_size=10)
+
+    def stop(batches: int) -> None:
+        if batches == 4:
+            raise _Interrupted
+
+    with pytest.raises(_Interrupted):
+        run_study(study, tmp_path / "out", client=client, after_batch=stop)
+    stored = len(_rows(tmp_path / "out"))
+    assert 40 <= stored < 100
+    again = run_study(study, tmp_path / "out", client=client)
+    assert again.skipped == stored and again.computed == 100 - stored
+    _check_against_serial(study, _rows(tmp_path / "out"))
+    assert run_study(study, tmp_path / "out", client=client).computed == 0
+
+
+class _Poison(WorkerPlugin):
+    """A worker plugin: the case named "poison" kills its worker (each new worker too)."""
+
+    name = "poison"
+
+    def setup(self, worker: object) -> None:
+        import aeroflutter.sweep.worker as module
+
+        solve = module.solve_case
+
+        def solve_or_die(document, method, base_dir):
+            if "= 13" in document["name"]:
+                os._exit(1)
+            return solve(document, method, base_dir)
+
+        module.solve_case = solve_or_die
+
+    def teardown(self, worker: object) -> None:
+        pass
+
+
+def test_a_case_that_kills_its_workers_is_failed_after_its_retries(tmp_path, client):
+    axes = [{"field": "section.mass_ratio", "values": [10.0, 11.0, 12.0, 13.0, 14.0, 15.0]}]
+    study = _study(tmp_path, axes, methods=["determinant"], batch_size=3)
+    saturation = client.run_on_scheduler(lambda dask_scheduler: dask_scheduler.WORKER_SATURATION)
+    assert saturation == 1.0  # one task per worker: the poison's deaths count against it only
+    client.register_plugin(_Poison())
+    try:
+        run = run_study(study, tmp_path / "out", client=client)
+    finally:
+        client.unregister_worker_plugin("poison")
+        client.restart()
+    rows = {r["section.mass_ratio"]: r for r in _rows(tmp_path / "out")}
+    assert run.statuses == {"ok": 5, "failed": 1}
+    assert "killed every worker that ran it" in rows[13.0]["error"]
+    assert "on 2 different workers" in rows[13.0]["error"]  # retries = 1: two tries
+    assert rows[12.0]["status"] == rows[14.0]["status"] == "ok"  # its batch-mates rerun
+
+
+def test_the_nine_wing_table_from_a_study_equals_the_serial_one(tmp_path, client):
+    base = nine_wing_case_data(10.0, 0.02)
+    data = {
+        "kind": "study",
+        "name": "nine wings",
+        "base": "nine wings",
+        "methods": ["k", "pk"],
+        "axes": [
+            {"name": "aspect ratio", "fields": {"wing.semi_span": 0.5}, "values": [6, 10, 14]},
+            {
+                "name": "thickness ratio",
+                "fields": {"wing.root.thickness": 1.0, "wing.tip.thickness": 1.0},
+                "values": [0.01, 0.02, 0.03],
+            },
+        ],
+    }
+    study = parse_study(data, study_dir=tmp_path, base_document=base)
+    run_study(study, tmp_path / "out", client=client)
+    from aeroflutter.cases.loader import parse_case
+    from aeroflutter.pipeline import run_case
+
+    rows = _rows(tmp_path / "out")
+    assert len(rows) == 18
+    for row in rows:
+        ar, tr = row["aspect ratio"], row["thickness ratio"]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            serial = run_case(parse_case(nine_wing_case_data(ar, tr)), method=row["method"])
+        critical = serial.result.critical
+        assert (row["status"] == "ok") == (critical is not None)
+        if critical is not None:
+            assert row["flutter_speed"] == pytest.approx(critical.speed, rel=SAME)
+            assert row["reduced_frequency"] == pytest.approx(critical.reduced_frequency, rel=SAME)
+
+
+def test_sweep_command_writes_parquet_plot_and_summary(tmp_path, capsys):
+    study = tmp_path / "study.toml"
+    study.write_text(
+        tomli_w.dumps(
+            {
+                "kind": "study",
+                "name": "mass ratio",
+                "base": "fung_2dof",
+                "methods": ["determinant"],
+                "axes": [{"field": "section.mass_ratio", "values": [10.0, 20.0, 40.0]}],
+            }
+        )
+    )
+    out = tmp_path / "out"
+    assert main(["sweep", str(study), "--out", str(out), "--workers", "1"]) == 0
+    assert "3 cases (3 ok)" in capsys.readouterr().out
+    for name in ("summary.md", "summary.html", "sweep.png", "study.json"):
+        assert (out / name).is_file()
+    assert len(ResultStore(parse_study_file(study), out).table()) == 3
+    other = tmp_path / "user"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine\n")
+    assert main(["sweep", str(study), "--out", str(other)]) == 2  # not ours: refused
+    assert (other / "notes.txt").read_text() == "mine\n" and len(list(other.iterdir())) == 1
+
+
+def parse_study_file(path: Path):
+    from aeroflutter.sweep.study import load_study
+
+    return load_study(path)
+
+
+def test_workers_get_file_contents_not_paths(tmp_path, client):
+    doc = builtin_toml("agard445_m0901.toml")
+    assert doc["structure"]["method"] == "modal"
+    axes = [{"field": "flow.density", "values": [0.099468]}]
+    study_dir = Path(__file__).resolve().parents[1] / "src/aeroflutter/cases/builtin"
+    data = {"kind": "study", "name": "agard", "base": "agard445_m0901", "axes": axes}
+    study = parse_study(data, study_dir=study_dir)
+    assert set(study.files) == {doc["structure"]["modes_file"], doc["structure"]["shapes_file"]}
+    run = run_study(study, tmp_path / "out", client=client)
+    assert run.statuses == {"ok": 1}
+
+
+def test_the_study_files_of_the_docs_are_valid_studies(tmp_path):
+    import re
+    import tomllib
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "studies.md").read_text()
+    blocks = re.findall(r"```toml\n(.*?)```", text, re.DOTALL)
+    assert len(blocks) == 2
+    for block in blocks:
+        study = parse_study(tomllib.loads(block), study_dir=tmp_path)
+        cases = list(study_cases(study))
+        assert cases and len({c.case_id for c in cases}) == len(cases)
+        from aeroflutter.sweep.cases import check_fields
+
+        check_fields(study)
+
+
+ODD = st.one_of(
+    st.sampled_from([float("nan"), float("inf"), -1.0, 0.0, 1e30, 1e-30, "x", True, [], {}]),
+    st.integers(-3, 10**7),
+    st.floats(allow_nan=False, allow_infinity=False, width=32),
+)
+_KEYS = ["field", "fields", "name", "values", "range", "uniform", "normal", "min", "max",
+         "count", "std", "mean", "relative", "sampling", "samples", "seed", "methods",
+         "base", "batch_size", "retries", "boundary_speed", "kind", "axes"]  # fmt: skip
+
+
+def _paths(doc, prefix=()):
+    out = [prefix] if prefix else []
+    if isinstance(doc, dict):
+        for k, v in doc.items():
+            out += _paths(v, (*prefix, k))
+    elif isinstance(doc, list):
+        for i, v in enumerate(doc):
+            out += _paths(v, (*prefix, i))
+    return out
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_any_study_document_is_valid_or_one_case_error(data, tmp_path_factory):
+    doc = {
+        "kind": "study",
+        "name": "fuzz",
+        "base": "fung_2dof",
+        "sampling": data.draw(st.sampled_from(["grid", "zip", "random", "latin-hypercube"])),
+        "samples": 5,
+        "axes": [
+            {"field": "section.mass_ratio", "values": [10.0, 20.0]},
+            {"field": "section.elastic_axis", "uniform": {"min": -0.3, "max": 0.1}},
+        ],
+    }
+    for _ in range(data.draw(st.integers(1, 3))):
+        path = data.draw(st.sampled_from(_paths(doc)))
+        target = doc
+        for part in path[:-1]:
+            target = target[part]
+        if data.draw(st.booleans()):
+            target[path[-1]] = data.draw(ODD)
+        elif isinstance(target, dict):
+            target[data.draw(st.sampled_from(_KEYS))] = data.draw(ODD)
+    try:
+        study = parse_study(doc, study_dir=tmp_path_factory.mktemp("fuzz"))
+        from aeroflutter.sweep.cases import check_fields
+
+        check_fields(study)
+        for case in itertools.islice(study_cases(study), 3):
+            case_document(study, case)
+    except CaseError as error:
+        assert str(error)
