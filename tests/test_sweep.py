@@ -284,7 +284,7 @@ def test_the_study_files_of_the_docs_are_valid_studies(tmp_path):
 
     text = (Path(__file__).resolve().parents[1] / "docs" / "studies.md").read_text()
     blocks = re.findall(r"```toml\n(.*?)```", text, re.DOTALL)
-    assert len(blocks) == 2
+    assert len(blocks) == 3
     for block in blocks:
         study = parse_study(tomllib.loads(block), study_dir=tmp_path)
         cases = list(study_cases(study))
@@ -347,3 +347,39 @@ def test_any_study_document_is_valid_or_one_case_error(data, tmp_path_factory):
             case_document(study, case)
     except CaseError as error:
         assert str(error)
+
+
+def test_a_study_over_a_decks_card_fields(tmp_path, client):
+    """PT145 over the Young modulus of its MAT1: the rows equal the deck read with the
+    change and run here; E x 2 raises the first bending mode by sqrt(2)."""
+    from aeroflutter.nastran.deck import read_deck
+    from aeroflutter.pipeline.deck import deck_modes, run_deck
+
+    e = 10.4e6
+    axes = [{"field": "MAT1.1.e", "values": [0.8 * e, e, 2.0 * e]}]
+    study = _study(tmp_path, axes, base="pt145")
+    assert study.methods == ("deck",) and set(study.files) == {"pt145.bdf"}
+    run_study(study, tmp_path / "out", client=client)
+    rows = {r["MAT1.1.e"]: r for r in _rows(tmp_path / "out")}
+    deck = Path(__file__).resolve().parents[1] / "src/aeroflutter/cases/builtin/nastran/pt145"
+    for value, row in rows.items():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            (analysis,) = run_deck(read_deck(deck / "pt145.bdf", [("MAT1.1.e", value)]))
+        assert row["flutter_speed"] == pytest.approx(analysis.result.critical.speed, rel=SAME)
+    assert rows[e]["flutter_speed"] == pytest.approx(6102.18, rel=1e-5)  # the deck as it is
+    stiff = deck_modes(read_deck(deck / "pt145.bdf", [("MAT1.1.e", 2.0 * e)])).frequency[0]
+    base = deck_modes(read_deck(deck / "pt145.bdf")).frequency[0]
+    assert stiff / base == pytest.approx(np.sqrt(2.0), rel=1e-6)  # bending only: EI
+
+
+@pytest.mark.parametrize(
+    ("field", "message"),
+    [("MAT1.9.e", "no MAT1 9"), ("MAT1.1.young", "no field"), ("QUAD4.1.t", "not a card")],
+)
+def test_a_deck_study_over_a_missing_card_or_field_is_refused(tmp_path, field, message):
+    study = _study(tmp_path, [{"field": field, "values": [1.0]}], base="pt145")
+    with pytest.raises(CaseError) as error:
+        run_study(study, tmp_path / "out", client=object())
+    assert error.value.field == "axes.0" and message in str(error.value)
+    assert not (tmp_path / "out").exists()

@@ -19,7 +19,14 @@ from pathlib import Path
 from aeroflutter.errors import CaseError
 from aeroflutter.files import read_text_file
 
-__all__ = ["DECK_SIZE_LIMIT", "SUPPORTED_CARDS", "CardLine", "scan_cards", "unsupported_cards"]
+__all__ = [
+    "DECK_SIZE_LIMIT",
+    "SUPPORTED_CARDS",
+    "CardLine",
+    "deck_files",
+    "scan_cards",
+    "unsupported_cards",
+]
 
 SUPPORTED_CARDS: frozenset[str] = frozenset(
     {
@@ -131,3 +138,23 @@ def scan_cards(path: Path) -> list[CardLine]:
 def unsupported_cards(path: Path) -> list[CardLine]:
     """The cards of the deck that aeroflutter does not read, with where they are."""
     return [card for card in scan_cards(path) if card.name not in SUPPORTED_CARDS]
+
+
+def deck_files(path: Path) -> list[Path]:
+    """The deck at ``path`` and every file its INCLUDE statements name, at any depth and in
+    any section, in the order met (each once)."""
+    files: list[Path] = []
+
+    def visit(file: Path, depth: int) -> None:
+        if depth > _MAX_INCLUDE_DEPTH:
+            raise CaseError("INCLUDE", f"{file}: files nested more than {_MAX_INCLUDE_DEPTH} deep")
+        if file in files:
+            return
+        files.append(file)
+        for line in _read(file, "INCLUDE" if depth else "deck").splitlines():
+            include = _INCLUDE.match(line)
+            if include:
+                visit(file.parent / include.group(1).strip(), depth + 1)
+
+    visit(path, 0)
+    return files

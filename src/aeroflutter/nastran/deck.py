@@ -21,6 +21,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -38,6 +39,7 @@ from aeroflutter.nastran.deck_aero import (
     aero_surfaces,
     splines,
 )
+from aeroflutter.nastran.deck_changes import apply_card_changes
 from aeroflutter.nastran.deck_structure import frame_model
 from aeroflutter.structure.frame_model import FrameModel
 
@@ -354,8 +356,10 @@ def _check_off_the_ground(surfaces: tuple[AeroSurface, ...], flag: int) -> None:
             )
 
 
-def read_deck(path: Path) -> NastranDeck:
-    """Read the SOL 145 deck at ``path`` (see the module docstring).
+def read_deck(path: Path, changes: Sequence[tuple[str, Any]] = ()) -> NastranDeck:
+    """Read the SOL 145 deck at ``path`` (see the module docstring), with ``changes`` to
+    its card fields (:func:`~aeroflutter.nastran.deck_changes.apply_card_changes`) made
+    before anything is read from it.
 
     Raises
     ------
@@ -367,6 +371,7 @@ def read_deck(path: Path) -> NastranDeck:
     path = Path(path)
     _refuse_unsupported(path)
     model = _pynastran_model(path)
+    apply_card_changes(model, changes)
     if model.sol not in (145, None):
         raise CaseError(
             "SOL", f"aeroflutter runs SOL 145 (flutter) decks, this one is SOL {model.sol}"

@@ -36,6 +36,7 @@ __all__ = [
     "case_document",
     "check_fields",
     "study_cases",
+    "validate_case",
 ]
 
 
@@ -129,13 +130,29 @@ def _set(document: dict[str, Any], path: str, value: Any) -> None:
 
 
 def case_document(study: Study, case: StudyCase) -> dict[str, Any]:
-    """The case file (parsed-TOML form) of one study case."""
-    document = copy.deepcopy(study.base_document)
-    for path, value in _settings(study, np.array(case.values)):
-        _set(document, path, value)
+    """The case file (parsed-TOML form) of one study case; for a deck, ``{"deck": file,
+    "changes": [[card path, value], ...], "name": ...}``."""
+    settings = _settings(study, np.array(case.values))
     name = ", ".join(f"{a.name} = {v:.6g}" for a, v in zip(study.axes, case.values, strict=True))
+    if "deck" in study.base_document:
+        changes = [[path, value] for path, value in settings]
+        return {"deck": study.base_document["deck"], "changes": changes, "name": name}
+    document = copy.deepcopy(study.base_document)
+    for path, value in settings:
+        _set(document, path, value)
     document["name"] = f"{study.name}: {name}"[:200]
     return document
+
+
+def validate_case(document: dict[str, Any], base_dir: Path) -> Any:
+    """The validated case of a case document (a section or wing case, or a deck read with
+    its changes). Raises CaseError."""
+    if "deck" in document:
+        from aeroflutter.nastran.deck import read_deck
+
+        changes = [(str(path), value) for path, value in document.get("changes", [])]
+        return read_deck(base_dir / document["deck"], changes)
+    return parse_case(document, base_dir=base_dir)
 
 
 def check_fields(study: Study) -> None:
@@ -147,10 +164,12 @@ def check_fields(study: Study) -> None:
     except CaseError as error:
         raise CaseError(f"axes: {error.field}", error.message) from None
     try:
-        parse_case(document, base_dir=Path(study.base_dir))
+        validate_case(document, Path(study.base_dir))
     except CaseError as error:
         for i, axis in enumerate(study.axes):
             for path, _ in axis.fields:
+                if "deck" in document and error.field == path:  # no such card or field
+                    raise CaseError(f"axes.{i}", f"{path!r}: {error.message}") from None
                 on_path = error.field.startswith(path) or path.startswith(error.field)
                 if on_path and "unknown key" in error.message:
                     raise CaseError(

@@ -30,9 +30,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from aeroflutter.cases.loader import parse_case
 from aeroflutter.errors import CaseError
-from aeroflutter.sweep.cases import StudyCase, case_document, check_fields, study_cases
+from aeroflutter.sweep.cases import (
+    StudyCase,
+    case_document,
+    check_fields,
+    study_cases,
+    validate_case,
+)
 from aeroflutter.sweep.store import ResultStore, check_folder
 from aeroflutter.sweep.study import Study
 from aeroflutter.sweep.worker import RESULT_FIELDS, run_batch
@@ -125,7 +130,7 @@ def _validated(
     for case in cases:
         try:
             document = case_document(study, case)
-            parse_case(document, base_dir=study.base_dir)
+            validate_case(document, study.base_dir)
         except CaseError as error:
             invalid.append(
                 {"case_id": case.case_id, **dict.fromkeys(RESULT_FIELDS)}

@@ -176,16 +176,23 @@ class Study:
     boundary_speed: float | None = None
 
 
+DECK_SUFFIXES = (".bdf", ".dat", ".nas", ".blk", ".bulk")
+"""Suffixes of a base that is a Nastran deck."""
+
+
 def _base_case(base: str, study_dir: Path) -> tuple[dict[str, Any], Path, str]:
-    """The base case's document, its folder and the name it is known by."""
+    """The base case's document (for a deck: ``{"deck": file name}``), its folder and the
+    name it is known by."""
     path = builtin_case_path(base)
-    if path is not None and path.suffix == ".bdf":
-        raise CaseError("base", f"{base!r} is a Nastran deck: a study's base is a case file")
     if path is not None and not (study_dir / base).is_file():
+        if path.suffix == ".bdf":
+            return {"deck": path.name}, path.parent, base
         return builtin_toml(path.name), path.parent, path.stem
     file = (study_dir / base).resolve()
-    if file.suffix.lower() in (".bdf", ".dat", ".nas"):
-        raise CaseError("base", f"{base!r} is a Nastran deck: a study's base is a case file")
+    if file.suffix.lower() in DECK_SUFFIXES:
+        if not file.is_file():
+            raise CaseError("base", f"deck not found: {file}")
+        return {"deck": file.name}, file.parent, str(file)
     text = read_text_file(file, "base", what="base case file", limit=CASE_FILE_LIMIT)
     try:
         return tomllib.loads(text), file.parent, str(file)
@@ -193,9 +200,29 @@ def _base_case(base: str, study_dir: Path) -> tuple[dict[str, Any], Path, str]:
         raise CaseError("base", f"{file} is not valid TOML: {error}") from None
 
 
+def _deck_files(deck: Path) -> dict[str, bytes]:
+    """A deck and its INCLUDE files, by their paths relative to the deck's folder."""
+    from aeroflutter.nastran.cards import deck_files
+
+    files: dict[str, bytes] = {}
+    folder = deck.parent.resolve()
+    for file in deck_files(deck):
+        resolved = file.resolve()
+        if not resolved.is_relative_to(folder):
+            raise CaseError(
+                "base",
+                f"{file} lies outside the deck's folder: a study's workers get that folder only",
+            )
+        files[resolved.relative_to(folder).as_posix()] = resolved.read_bytes()
+    return files
+
+
 def _attached_files(document: dict[str, Any], base_dir: Path) -> dict[str, bytes]:
-    """The files a case names (``[structure] modes_file``, ``shapes_file``), read once on
-    the client: workers get their contents, never a path on the client's disk."""
+    """The files a case names (``[structure] modes_file``, ``shapes_file``; a deck and its
+    INCLUDE files), read once on the client: workers get their contents, never a path on
+    the client's disk."""
+    if "deck" in document:
+        return _deck_files(base_dir / document["deck"])
     structure = document.get("structure")
     files: dict[str, bytes] = {}
     if not isinstance(structure, dict):
@@ -280,6 +307,26 @@ def _check_sampling(doc: StudyFile, axes: tuple[Axis, ...]) -> None:
         raise CaseError("axes", f"every axis needs its own name, {repeated} repeat")
 
 
+def _methods(doc: StudyFile, base_document: dict[str, Any], base_dir: Path) -> tuple[str, ...]:
+    """The study's methods, the base case validated on the way (a deck: its FLUTTER
+    cards' methods, ``("deck",)``)."""
+    if "deck" in base_document:
+        from aeroflutter.nastran.deck import read_deck
+
+        if doc.methods is not None:
+            raise CaseError("methods", "a deck's FLUTTER cards choose its methods: leave it out")
+        try:
+            read_deck(base_dir / base_document["deck"])
+        except CaseError as error:
+            raise CaseError(f"base: {error.field}", error.message) from None
+        return ("deck",)
+    try:
+        base_case = parse_case(base_document, base_dir=base_dir)
+    except CaseError as error:
+        raise CaseError(f"base: {error.field}", error.message) from None
+    return tuple(canonical_method(m) for m in doc.methods or [base_case.solver.method])
+
+
 def parse_study(
     data: dict[str, Any], *, study_dir: Path, base_document: dict[str, Any] | None = None
 ) -> Study:
@@ -303,13 +350,9 @@ def parse_study(
     axes = tuple(_axis(i, a) for i, a in enumerate(doc.axes))
     _check_sampling(doc, axes)
     files = _attached_files(base_document, base_dir)
-    try:
-        base_case = parse_case(base_document, base_dir=base_dir)
-    except CaseError as error:
-        raise CaseError(f"base: {error.field}", error.message) from None
-    methods = tuple(canonical_method(m) for m in doc.methods or [base_case.solver.method])
+    methods = _methods(doc, base_document, base_dir)
     for i, method in enumerate(methods):
-        if method not in SOLVERS:
+        if method not in SOLVERS and method != "deck":
             raise CaseError(f"methods.{i}", f"must be one of {list(SOLVERS)}, got {method!r}")
     key_data = {
         "base": base_document,

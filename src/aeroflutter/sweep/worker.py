@@ -20,6 +20,7 @@ import numpy as np
 
 from aeroflutter.cases.loader import parse_case
 from aeroflutter.errors import CaseError, NumericalRangeError
+from aeroflutter.flutter.result import FlutterResult
 from aeroflutter.pipeline import run_case
 
 __all__ = ["RESULT_FIELDS", "run_batch", "solve_case"]
@@ -37,18 +38,35 @@ RESULT_FIELDS = (
 """What a worker returns for each case, beside its ``case_id``."""
 
 
+def _results(document: dict[str, Any], method: str, base_dir: Path) -> list[FlutterResult]:
+    """The flutter results of a case (one), or of a deck (one per Mach number and density
+    of its flutter requests)."""
+    if "deck" in document:
+        from aeroflutter.nastran.deck import read_deck
+        from aeroflutter.pipeline.deck import run_deck
+
+        changes = [(str(path), value) for path, value in document.get("changes", [])]
+        return [a.result for a in run_deck(read_deck(base_dir / document["deck"], changes))]
+    return [run_case(parse_case(document, base_dir=base_dir), method=method).result]
+
+
 def solve_case(document: dict[str, Any], method: str, base_dir: Path) -> dict[str, Any]:
     """Solve one case; its row of :data:`RESULT_FIELDS` (status ``"ok"``, ``"no flutter"``
-    or ``"failed"`` with the error message)."""
+    or ``"failed"`` with the error message). A deck's row holds the lowest flutter onset
+    and divergence speed over its flutter requests."""
     start = time.perf_counter()
     row: dict[str, Any] = dict.fromkeys(RESULT_FIELDS)
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
-            analysis = run_case(parse_case(document, base_dir=base_dir), method=method)
-        result = analysis.result
-        critical = result.critical
-        row["divergence_speed"] = result.divergence_speed
+            results = _results(document, method, base_dir)
+        critical = min(
+            (r.critical for r in results if r.critical is not None),
+            key=lambda point: point.speed,
+            default=None,
+        )
+        divergence = [r.divergence_speed for r in results if r.divergence_speed is not None]
+        row["divergence_speed"] = min(divergence, default=None)
         if critical is None:
             row["status"] = "no flutter"
         else:
