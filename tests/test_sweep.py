@@ -98,7 +98,8 @@ def test_grid_zip_and_samples(tmp_path):
         ([{"field": "section.mass_ratio", "values": [1.0]}], {"sampling": "random"}, "axes[0]"),
         ([{"field": "section.mass_ratio", "uniform": {"min": 1, "max": 2}}], {}, "axes[0]"),
         ([MASS_RATIO, PLUNGE], {"sampling": "zip"}, "axes"),
-        ([MASS_RATIO], {"base": "pt145"}, "base"),
+        ([MASS_RATIO], {"base": "no_such_case.toml"}, "base"),
+        ([MASS_RATIO], {"base": "pt145", "methods": ["k"]}, "methods"),
         ([MASS_RATIO], {"methods": ["q"]}, "methods.0"),
     ],
 )

@@ -10,7 +10,7 @@ from aeroflutter.cases.section import SectionCase, parse_section_case
 from aeroflutter.errors import CaseError
 from aeroflutter.files import read_text_file
 
-__all__ = ["CASE_FILE_LIMIT", "load_case", "parse_case"]
+__all__ = ["CASE_FILE_LIMIT", "load_case", "parse_case", "read_toml"]
 
 _KINDS = ("section", "wing")
 CASE_FILE_LIMIT = 1 << 20
@@ -31,6 +31,18 @@ def parse_case(data: dict[str, Any], *, base_dir: Path | None = None) -> Any:
     raise CaseError("kind", f"must be one of {list(_KINDS)}, got {kind!r}")
 
 
+def read_toml(path: Path, field: str, *, what: str) -> dict[str, Any]:
+    """The parsed TOML of a case or study file (a regular UTF-8 file under
+    :data:`CASE_FILE_LIMIT` bytes); CaseError naming ``field`` when it is not one."""
+    text = read_text_file(path, field, what=what, limit=CASE_FILE_LIMIT)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise CaseError(field, f"{path} is not valid TOML: {error}") from None
+    except RecursionError:
+        raise CaseError(field, f"{path}: tables or arrays nested too deeply") from None
+
+
 def load_case(path: str | Path) -> SectionCase | Any:
     """Read and validate the case file at ``path``.
 
@@ -42,13 +54,7 @@ def load_case(path: str | Path) -> SectionCase | Any:
         field).
     """
     path = Path(path)
-    text = read_text_file(path, "", what="case file", limit=CASE_FILE_LIMIT)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise CaseError("", f"{path} is not valid TOML: {error}") from None
-    except RecursionError:
-        raise CaseError("", f"{path}: tables or arrays nested too deeply") from None
+    data = read_toml(path, "", what="case file")
     try:
         return parse_case(data, base_dir=path.parent)
     except RecursionError:

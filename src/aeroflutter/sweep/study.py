@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -42,9 +41,8 @@ from pydantic import Field, ValidationError, model_validator
 
 from aeroflutter.cases.common import StrictModel, validation_error_to_case_error
 from aeroflutter.cases.library import builtin_case_path, builtin_toml
-from aeroflutter.cases.loader import CASE_FILE_LIMIT, parse_case
+from aeroflutter.cases.loader import parse_case, read_toml
 from aeroflutter.errors import CaseError
-from aeroflutter.files import read_text_file
 from aeroflutter.flutter import SOLVERS, canonical_method
 
 __all__ = [
@@ -193,11 +191,7 @@ def _base_case(base: str, study_dir: Path) -> tuple[dict[str, Any], Path, str]:
         if not file.is_file():
             raise CaseError("base", f"deck not found: {file}")
         return {"deck": file.name}, file.parent, str(file)
-    text = read_text_file(file, "base", what="base case file", limit=CASE_FILE_LIMIT)
-    try:
-        return tomllib.loads(text), file.parent, str(file)
-    except tomllib.TOMLDecodeError as error:
-        raise CaseError("base", f"{file} is not valid TOML: {error}") from None
+    return read_toml(file, "base", what="base case file"), file.parent, str(file)
 
 
 def _deck_files(deck: Path) -> dict[str, bytes]:
@@ -383,9 +377,4 @@ def parse_study(
 def load_study(path: str | Path) -> Study:
     """Read and validate the study file at ``path`` (its base case relative to it)."""
     path = Path(path)
-    text = read_text_file(path, "", what="study file", limit=CASE_FILE_LIMIT)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise CaseError("", f"{path} is not valid TOML: {error}") from None
-    return parse_study(data, study_dir=path.parent)
+    return parse_study(read_toml(path, "", what="study file"), study_dir=path.parent)
