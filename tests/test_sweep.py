@@ -384,3 +384,19 @@ def test_a_deck_study_over_a_missing_card_or_field_is_refused(tmp_path, field, m
         run_study(study, tmp_path / "out", client=object())
     assert error.value.field == "axes.0" and message in str(error.value)
     assert not (tmp_path / "out").exists()
+
+
+def test_an_existing_scheduler_by_its_address(tmp_path, client):
+    study = _study(tmp_path, [PLUNGE], methods=["determinant"])
+    run = run_study(study, tmp_path / "out", scheduler=client.scheduler.address)
+    assert run.statuses == {"ok": 5} and run.workers == 2
+    _check_against_serial(study, _rows(tmp_path / "out"))
+
+
+def test_workers_and_scheduler_together_are_refused(tmp_path, capsys):
+    study = tmp_path / "study.toml"
+    study.write_text(tomli_w.dumps({"kind": "study", "name": "s", "base": "fung_2dof",
+                                    "axes": [PLUNGE]}))  # fmt: skip
+    args = ["sweep", str(study), "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"]
+    assert main(args) == 2
+    assert "--workers" in capsys.readouterr().err
