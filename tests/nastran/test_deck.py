@@ -190,3 +190,18 @@ def test_residual_vectors_are_the_f06s() -> None:
     assert any("4 residual vectors" in note for note in bah.notes)
     pt145 = deck_modes(read_deck(PT145))  # LMODES = 3 < ND = 6: none computed
     assert pt145.frequency.size == 3 and not any("residual" in n for n in pt145.notes)
+
+
+def test_bahs_neutral_rigid_roots_are_not_read_as_unstable() -> None:
+    """The free aircraft's rigid-body displacement root is exactly zero; the eigensolver
+    returns it at 4.7e-7 of the spectrum's radius (MSC Nastran's F06: g = 5e-5 for it).
+    Its damping is 0, and the run does not call it unstable; the real, unstable roots of
+    the elastic modes are still reported."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AeroflutterWarning)
+        (analysis,) = run_deck(read_deck(BAH))
+    rigid = [b for b in analysis.result.branches if "rigid" in b.label]
+    assert rigid and any(np.all(b.damping == 0.0) for b in rigid)
+    notes = analysis.result.warnings
+    assert not any("rigid) is unstable" in n for n in notes)
+    assert any("mode 7 (14.51 Hz) is unstable" in n for n in notes)  # as in the F06: g > 0

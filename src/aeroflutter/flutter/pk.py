@@ -40,6 +40,7 @@ from aeroflutter.flutter.pk_families import missed_families
 from aeroflutter.flutter.pk_roots import (
     OSCILLATORY,
     PKOptions,
+    branch_damping,
     follow_root,
     pk_damping,
     ranked_roots,
@@ -212,7 +213,7 @@ def pk_method(system: GeneralizedSystem, grid: SpeedGrid, options: PKOptions) ->
             f"p-k: ambiguous branch match at {poor.size} step(s) near U = "
             f"{speed[poor[0]]:.4g}; refine the speed grid"
         )
-    g = pk_damping(roots, speed[:, None], b, scale)
+    g = branch_damping(roots, speed[:, None], b, scale, system.natural_frequencies)
     freq = np.abs(roots.imag)
     labels = branch_labels(vectors[0], system.mass, system.stiffness, system.dof_labels)
     branches = tuple(

@@ -13,7 +13,10 @@ from aeroflutter.flutter.system import GeneralizedSystem
 
 __all__ = [
     "OSCILLATORY",
+    "RIGID_MODE",
+    "ZERO_ROOT",
     "PKOptions",
+    "branch_damping",
     "follow_root",
     "pk_damping",
     "ranked_roots",
@@ -104,6 +107,39 @@ def pk_damping(
     with np.errstate(divide="ignore", invalid="ignore"):
         g = np.where(oscillatory, 2.0 * p.real / p.imag, 2.0 * p.real * b / (speed * np.log(2.0)))
     return g
+
+
+ZERO_ROOT = 1e-5
+"""|p| over the largest |p| at the same speed below which a non-oscillatory root is zero.
+A free aircraft's rigid-body displacement roots are exactly zero, but the eigensolver
+returns them off zero by a small fraction of the spectrum's radius (BAH at Mach 0:
+3.8e-4 rad/s against 812 rad/s, 4.7e-7 of it; MSC Nastran's F06 has the same root at
+0.041, 5e-5 of its radius). A real root that small doubles in more than 1e4 periods of
+the fastest root: no instability a flutter analysis reports."""
+
+
+RIGID_MODE = 1e-4
+"""In-vacuo frequency / the highest below which a mode is a rigid-body mode."""
+
+
+def branch_damping(
+    p: NDArray[np.complex128],
+    speed: NDArray[np.float64],
+    b: float,
+    scale: float,
+    natural_frequencies: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """:func:`pk_damping` for the roots at each speed, ``p`` (n_speeds, n_roots). When the
+    system has rigid-body modes, a non-oscillatory root within :data:`ZERO_ROOT` of zero
+    is 0: no sign is read from eigensolver noise, so a free aircraft's neutral rigid-body
+    roots are not unstable. (Without rigid-body modes a real root near zero is a
+    divergence root passing through zero, and keeps its sign.)"""
+    g = pk_damping(p, speed, b, scale)
+    if not np.any(np.abs(natural_frequencies) <= RIGID_MODE * scale):
+        return g
+    radius = np.max(np.abs(p), axis=-1, keepdims=True)
+    zero = (np.abs(p.imag) <= OSCILLATORY * scale) & (np.abs(p) <= ZERO_ROOT * radius)
+    return np.where(zero, 0.0, g)
 
 
 def follow_root(
