@@ -400,3 +400,27 @@ def test_workers_and_scheduler_together_are_refused(tmp_path, capsys):
     args = ["sweep", str(study), "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"]
     assert main(args) == 2
     assert "--workers" in capsys.readouterr().err
+
+
+def test_ctrl_c_keeps_what_is_stored_and_says_how_to_resume(tmp_path, capsys, monkeypatch):
+    import aeroflutter.sweep.engine as engine
+
+    study = tmp_path / "study.toml"
+    study.write_text(tomli_w.dumps({"kind": "study", "name": "s", "base": "fung_2dof",
+                                    "methods": ["determinant"], "axes": [PLUNGE]}))  # fmt: skip
+    real = engine.run_study
+
+    def interrupted(*args, **kwargs):
+        def stop(batches: int) -> None:
+            raise KeyboardInterrupt
+
+        return real(*args, **kwargs, after_batch=stop)
+
+    monkeypatch.setattr(engine, "run_study", interrupted)
+    out = tmp_path / "out"
+    assert main(["sweep", str(study), "--out", str(out), "--workers", "1"]) == 130
+    assert "run the same command again" in capsys.readouterr().err
+    stored = len(_rows(out))
+    monkeypatch.setattr(engine, "run_study", real)
+    assert main(["sweep", str(study), "--out", str(out), "--workers", "1"]) == 0
+    assert f"({stored} already stored)" in capsys.readouterr().out and len(_rows(out)) == 5

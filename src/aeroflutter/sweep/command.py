@@ -12,7 +12,10 @@ from tqdm import tqdm
 
 from aeroflutter.errors import CaseError
 
-__all__ = ["add_sweep_parser", "sweep_command"]
+__all__ = ["EXIT_INTERRUPTED", "add_sweep_parser", "sweep_command"]
+
+EXIT_INTERRUPTED = 130
+"""Exit code of a study stopped by Ctrl-C (128 + SIGINT, as shells report it)."""
 
 
 def add_sweep_parser(sub: Any, epilog: str) -> None:
@@ -75,6 +78,14 @@ def sweep_command(args: argparse.Namespace) -> int:
     bar, update = _progress_bar(total)
     try:
         run = run_study(study, out, workers=args.workers, scheduler=args.scheduler, progress=update)
+    except KeyboardInterrupt:
+        bar.close()
+        print(
+            f"aeroflutter: interrupted; the finished batches are in {out}/results: run the "
+            "same command again to compute the rest",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     finally:
         bar.close()
     summary = write_summary(study, ResultStore(study, out), run)
