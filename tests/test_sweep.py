@@ -424,3 +424,28 @@ def test_ctrl_c_keeps_what_is_stored_and_says_how_to_resume(tmp_path, capsys, mo
     monkeypatch.setattr(engine, "run_study", real)
     assert main(["sweep", str(study), "--out", str(out), "--workers", "1"]) == 0
     assert f"({stored} already stored)" in capsys.readouterr().out and len(_rows(out)) == 5
+
+
+def test_a_result_lost_with_its_worker_is_rerun_then_failed(tmp_path, client):
+    """A batch whose result is gone (its worker died holding it) is rerun, one case at a
+    time, at most ``retries`` + 1 times; then the case is stored as failed."""
+    from aeroflutter.sweep.engine import _Runner
+    from aeroflutter.sweep.store import ResultStore
+
+    study = _study(tmp_path, [PLUNGE], methods=["determinant"], retries=2)
+    cases = list(study_cases(study))
+    runner = _Runner(study, ResultStore(study, tmp_path / "out"), client, len(cases))
+    submitted: list[list] = []
+    runner.submit = lambda batch_cases, batch: submitted.append(batch_cases)
+
+    class Lost:
+        status = "lost"
+
+    runner.failed(Lost(), cases[:3])  # a batch: split into single cases
+    assert [c[0].case_id for c in submitted] == [c.case_id for c in cases[:3]]
+    for attempt in range(3):  # retries + 1 reruns of a single case
+        runner.failed(Lost(), cases[:1])
+        assert len(submitted) == 4 + attempt
+    runner.failed(Lost(), cases[:1])
+    (row,) = _rows(tmp_path / "out")
+    assert row["status"] == "failed" and "lost with its worker 3 times" in row["error"]

@@ -15,8 +15,9 @@
   each worker holds one task at a time, ``worker-saturation`` 1, so that a death counts
   against the task that caused it only). A batch that has
   killed workers that many times is split into single cases, rerun, and a case that
-  still kills its worker is stored as failed. Each case is stored once: a batch's rows are
-  written when its result arrives, and a result arrives once.
+  still kills its worker is stored as failed. A batch whose result was lost with its
+  worker is rerun a case at a time. Each case is stored once: a batch's rows are written
+  when its result first arrives, and a batch reported again is skipped.
 """
 
 from __future__ import annotations
@@ -170,6 +171,7 @@ class _Runner:
         self.cases_of: dict[Any, list[StudyCase]] = {}
         self.statuses: dict[str, int] = {}
         self.computed = self.batches = 0
+        self.lost: dict[str, int] = {}  # case id -> results lost with a worker
         self.progress: Progress | None = None
         self.after_batch: Callable[[int], None] | None = None
 
@@ -206,13 +208,22 @@ class _Runner:
         return False
 
     def failed(self, future: Any, cases: list[StudyCase]) -> None:
-        """A batch that raised (its workers died ``retries`` times): rerun its cases one
-        by one; a single case that fails so is stored as failed."""
-        error = future.exception()
-        if len(cases) > 1:
+        """A batch that raised (its workers died ``retries`` times) or whose result was
+        lost: rerun its cases one by one; a single case that fails so is stored as failed."""
+        error = future.exception() if future.status == "error" else None
+        single = cases[0].case_id
+        lost = error is None and len(cases) == 1 and self.lost.get(single, 0) <= self.study.retries
+        if len(cases) > 1 or lost:
+            if len(cases) == 1:
+                self.lost[single] = self.lost.get(single, 0) + 1
             for case in cases:
                 document = case_document(self.study, case)
                 self.submit([case], [(case.case_id, case.method, document)])
+            return
+        if error is None:
+            message = f"its result was lost with its worker {self.lost[single]} times"
+            row = {"case_id": single, **dict.fromkeys(RESULT_FIELDS)}
+            self.store_rows([row | {"status": "failed", "error": message}], cases)
             return
         name = type(error).__name__
         message = (
@@ -228,13 +239,28 @@ class _Runner:
             if not self.submit_next(chunks):
                 break
         for future in self.running:
-            cases = self.cases_of.pop(future)
-            if future.status == "finished":
-                self.store_rows(future.result(), cases)
-            else:
+            cases = self.cases_of.pop(future, None)
+            if cases is None:  # reported again after a lost result was recomputed: stored
+                continue
+            rows = self._result(future)
+            if rows is None:
                 self.failed(future, cases)
+            else:
+                self.store_rows(rows, cases)
             future.release()
             self.submit_next(chunks)
+
+    @staticmethod
+    def _result(future: Any) -> list[dict[str, Any]] | None:
+        """The batch's rows; None when it failed, or its result was lost on the way (a
+        worker that died holding it): its cases are then rerun one by one."""
+        if future.status != "finished":
+            return None
+        try:
+            rows: list[dict[str, Any]] = future.result()
+        except Exception:  # noqa: BLE001 - lost with its worker; rerun, never lose a case
+            return None
+        return rows
 
 
 def run_study(
