@@ -21,12 +21,16 @@ from aeroflutter.files import read_text_file
 
 __all__ = [
     "DECK_SIZE_LIMIT",
+    "DECK_SUFFIXES",
     "SUPPORTED_CARDS",
     "CardLine",
     "deck_files",
     "scan_cards",
     "unsupported_cards",
 ]
+
+DECK_SUFFIXES = (".bdf", ".dat", ".nas", ".blk", ".bulk")
+"""File suffixes read as Nastran decks (anything else is a TOML case file)."""
 
 SUPPORTED_CARDS: frozenset[str] = frozenset(
     {

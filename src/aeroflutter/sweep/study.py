@@ -44,6 +44,7 @@ from aeroflutter.cases.library import builtin_case_path, builtin_toml
 from aeroflutter.cases.loader import parse_case, read_toml
 from aeroflutter.errors import CaseError
 from aeroflutter.flutter import SOLVERS, canonical_method
+from aeroflutter.nastran.cards import DECK_SUFFIXES
 
 __all__ = [
     "MAX_CASES",
@@ -172,10 +173,6 @@ class Study:
     axes: tuple[Axis, ...]
     key: str
     boundary_speed: float | None = None
-
-
-DECK_SUFFIXES = (".bdf", ".dat", ".nas", ".blk", ".bulk")
-"""Suffixes of a base that is a Nastran deck."""
 
 
 def _base_case(base: str, study_dir: Path) -> tuple[dict[str, Any], Path, str]:
