@@ -33,12 +33,12 @@ from aeroflutter.aero.dlm import (
     vlm_aic,
 )
 from aeroflutter.aero.dlm._aic import _increment_rows, _line_geometry, _nonplanar_increment
-from aeroflutter.aero.dlm._kernel import (
+from aeroflutter.aero.dlm._kernel import sample_fractions
+from aeroflutter.aero.dlm._nonplanar import (
     doublet_line_weights,
     kernel_integral_i2,
     line_moments,
     nonplanar_incremental_kernels,
-    sample_fractions,
 )
 
 # PanelAero vs ours: the same formulas in another arrangement; measured at most 9.4e-15

@@ -8,9 +8,10 @@ What each module holds:
   z = 0), :func:`join_grids`;
 - ``_coefficients``: the kernel approximation coefficients (Laschka's and Desmarais'
   exponential fits of ``1 - u/sqrt(1 + u^2)``);
-- ``_kernel``: the kernel functions (horseshoe normalwash in the plane and in 3-D, the
-  kernel integrals I1 and I2, the planar and the nonplanar incremental kernels, the
-  doublet-line integrals and their weights), pure and vectorised;
+- ``_kernel``: the planar kernel functions (horseshoe normalwash, the kernel integral
+  I1, the incremental kernel, the doublet-line integral), pure and vectorised;
+- ``_nonplanar``: their nonplanar counterparts (the horseshoe in 3-D, the integral I2,
+  the K1 and K2 increments, the doublet-line moments and weights);
 - ``_compiled``: the planar and the nonplanar AIC compiled with numba (steady part and
   increment, each (k, box pair) in one pass, parallel over receiving boxes), the default;
 - ``_aic``: the AIC matrix assembly, :func:`dlm_aic`, :func:`vlm_aic`,

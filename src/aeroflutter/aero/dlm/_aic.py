@@ -31,7 +31,7 @@ alone, in the plane, integrated by
 :func:`~aeroflutter.aero.dlm._kernel.doublet_line_integral`); any other grid takes the
 nonplanar one of Rodden, Giesing & Kalman (1971): K1 times ``cos(gamma_r - gamma_s)``
 and K2 times ``T2*``, integrated in each sending box's frame with the weights of
-:func:`~aeroflutter.aero.dlm._kernel.doublet_line_weights`, and 3-D horseshoes for the
+:func:`~aeroflutter.aero.dlm._nonplanar.doublet_line_weights`, and 3-D horseshoes for the
 steady part. The two agree on planar grids to round-off (``tests/test_dlm_nonplanar.py``);
 the planar path is kept for its speed and its bit-for-bit history.
 
@@ -60,15 +60,17 @@ from numpy.typing import ArrayLike, NDArray
 from aeroflutter.aero.dlm._errors import DLMInputError
 from aeroflutter.aero.dlm._grid import PanelGrid, join_grids
 from aeroflutter.aero.dlm._kernel import (
-    _FIT,
     _fit,
     doublet_line_integral,
-    doublet_line_weights,
     horseshoe_normalwash,
-    horseshoe_normalwash_3d,
     incremental_kernel,
-    nonplanar_incremental_kernels,
     sample_fractions,
+)
+from aeroflutter.aero.dlm._nonplanar import (
+    _FIT,
+    doublet_line_weights,
+    horseshoe_normalwash_3d,
+    nonplanar_incremental_kernels,
 )
 
 try:  # the compiled kernels; without numba, the NumPy path serves every grid

@@ -15,12 +15,12 @@ by :mod:`~aeroflutter.aero.dlm._aic`), written as scalar loops that numba compil
 :func:`nonplanar_aic`, for boxes in any planes parallel to the stream:
 
 - the steady part, the 3-D horseshoe's normalwash (Katz & Plotkin 2001, secs. 10.4.5,
-  10.4.7), as :func:`~aeroflutter.aero.dlm._kernel.horseshoe_normalwash_3d`;
+  10.4.7), as :func:`~aeroflutter.aero.dlm._nonplanar.horseshoe_normalwash_3d`;
 - the increment, K1 with ``T1`` and K2 with ``T2*`` (Rodden et al. 1971, eqs. 5-8, 15, 16,
   21a, A.1-A.9) at the samples, integrated in the sending box's frame with the weights of
   the spanwise fit (Rodden et al. 1998, eqs. 15-34, with Nastran's thresholds), as
-  :func:`~aeroflutter.aero.dlm._kernel.nonplanar_incremental_kernels` and
-  :func:`~aeroflutter.aero.dlm._kernel.doublet_line_weights`. The K2 sums are skipped
+  :func:`~aeroflutter.aero.dlm._nonplanar.nonplanar_incremental_kernels` and
+  :func:`~aeroflutter.aero.dlm._nonplanar.doublet_line_weights`. The K2 sums are skipped
   where the pair is coplanar (the weights of K2 vanish there).
 
 The receiving boxes are shared among threads (``prange``); for one receiving box and one
@@ -343,7 +343,7 @@ def _horseshoe_3d(
 def _f_and_epsilon(
     ybar: float, zbar: float, e: float, quartic: bool
 ) -> tuple[float, float, bool, bool]:
-    """``(F, epsilon, coplanar, near_circle)`` of one pair (``_kernel._f_and_epsilon``).
+    """``(F, epsilon, coplanar, near_circle)`` of one pair (``_nonplanar._f_and_epsilon``).
 
     Rodden et al. 1998, eqs. 22-25 (the arctan, its series past pi/2 inside the circle for
     the quartic fit), 1971, eq. 33 (the series), the planar finite part when coplanar.
@@ -489,7 +489,7 @@ def nonplanar_aic(  # noqa: C901 - one pass over the pairs, kept in one loop nes
     sending_normal : ndarray, shape (n_senders, 3)
         Unit normals of the sending boxes.
     fit_matrix : ndarray, shape (n_samples, n_samples)
-        ``_kernel._FIT[fit]``: the fit's coefficient of ``eta^j`` is
+        ``_nonplanar._FIT[fit]``: the fit's coefficient of ``eta^j`` is
         ``sum_s fit_matrix[j, s] P(eta_s) / e^j``.
 
     Returns
