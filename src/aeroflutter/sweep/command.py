@@ -28,16 +28,21 @@ def add_sweep_parser(sub: Any, epilog: str) -> None:
         "existing scheduler. Rows go to DIR/results/*.parquet as batches finish; running "
         "again with the same --out computes only the cases not stored yet. "
         "DIR/summary.md, summary.html and sweep.png are written at the end.",
-        epilog=epilog,
+        epilog=f"{epilog} 130: stopped by Ctrl-C (the same command resumes).",
     )
     sweep.add_argument("study", type=Path, help='the study file (kind = "study")')
     sweep.add_argument(
-        "--out", type=Path, default=None, help="results folder (default: ./STUDY-sweep)"
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="results folder (default: ./STUDY-sweep)",
     )
     sweep.add_argument(
         "--workers",
         type=int,
         default=None,
+        metavar="N",
         help="worker processes of the LocalCluster (default: the machine's cores)",
     )
     sweep.add_argument(
