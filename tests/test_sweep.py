@@ -95,8 +95,36 @@ def test_grid_zip_and_samples(tmp_path):
     [
         ([{"field": "section.mass_ratoi", "values": [1.0]}], {}, "axes.0"),
         ([{"field": "section.mass_ratio"}], {}, "axes.0"),
-        ([{"field": "section.mass_ratio", "values": [1.0]}], {"sampling": "random"}, "axes[0]"),
-        ([{"field": "section.mass_ratio", "uniform": {"min": 1, "max": 2}}], {}, "axes[0]"),
+        ([{"field": "section.mass_ratio", "values": [1.0]}], {"sampling": "random"}, "axes.0"),
+        ([{"field": "section.mass_ratio", "uniform": {"min": 1, "max": 2}}], {}, "axes.0"),
+        ([{"field": "section.mass_ratio", "values": [10.0, 20.0, 10.0]}], {}, "axes.0"),
+        ([MASS_RATIO, {**PLUNGE, "field": "section.mass_ratio", "name": "m"}], {}, "axes"),
+        ([{**PLUNGE, "name": "status"}], {}, "axes.0.name"),
+        ([PLUNGE], {"methods": ["pk", "p-k"]}, "methods"),
+        ([PLUNGE], {"samples": 10}, "samples"),
+        (
+            [{"field": "section.elastic_axis", "normal": {"std": 0.1, "relative": True}}],
+            {"sampling": "random", "samples": 3},
+            "axes.0.normal",
+        ),
+        (
+            [PLUNGE, {**PLUNGE, "field": "section.omega_pitch"}, PLUNGE | {"field": "x.y"}],
+            {},
+            "axes.2",
+        ),
+        (
+            [
+                {"field": "section.mass_ratio", "values": [-1.0, 10.0]},
+                {"field": "section.nope", "values": [1.0]},
+            ],
+            {},
+            "axes.1",
+        ),
+        (
+            [{"field": "section.mass_ratio", "range": {"min": 1, "max": 2, "count": 3}}],
+            {},
+            "axes.0.range",
+        ),
         ([MASS_RATIO, PLUNGE], {"sampling": "zip"}, "axes"),
         ([MASS_RATIO], {"base": "no_such_case.toml"}, "base"),
         ([MASS_RATIO], {"base": "pt145", "methods": ["k"]}, "methods"),
@@ -274,7 +302,8 @@ def test_workers_get_file_contents_not_paths(tmp_path, client):
     study_dir = Path(__file__).resolve().parents[1] / "src/aeroflutter/cases/builtin"
     data = {"kind": "study", "name": "agard", "base": "agard445_m0901", "axes": axes}
     study = parse_study(data, study_dir=study_dir)
-    assert set(study.files) == {doc["structure"]["modes_file"], doc["structure"]["shapes_file"]}
+    names = {f"{k}/{Path(doc['structure'][k]).name}" for k in ("modes_file", "shapes_file")}
+    assert set(study.files) == names  # relocated: each batch writes them in its own folder
     run = run_study(study, tmp_path / "out", client=client)
     assert run.statuses == {"ok": 1}
 
@@ -376,7 +405,14 @@ def test_a_study_over_a_decks_card_fields(tmp_path, client):
 
 @pytest.mark.parametrize(
     ("field", "message"),
-    [("MAT1.9.e", "no MAT1 9"), ("MAT1.1.young", "no field"), ("QUAD4.1.t", "not a card")],
+    [
+        ("MAT1.9.e", "no MAT1 9"),
+        ("MAT1.1.young", "no field"),
+        ("QUAD4.1.t", "not a card"),
+        ("MAT1.1.mid", "an id or a reference"),
+        ("CBAR.1.ga", "an id or a reference"),
+        ("GRID.1.cp", "an id or a reference"),
+    ],
 )
 def test_a_deck_study_over_a_missing_card_or_field_is_refused(tmp_path, field, message):
     study = _study(tmp_path, [{"field": field, "values": [1.0]}], base="pt145")
@@ -441,11 +477,77 @@ def test_a_result_lost_with_its_worker_is_rerun_then_failed(tmp_path, client):
     class Lost:
         status = "lost"
 
-    runner.failed(Lost(), cases[:3])  # a batch: split into single cases
+    runner.failed(Lost(), cases[:3])  # a batch: its cases lost once each, rerun singly
     assert [c[0].case_id for c in submitted] == [c.case_id for c in cases[:3]]
-    for attempt in range(3):  # retries + 1 reruns of a single case
-        runner.failed(Lost(), cases[:1])
-        assert len(submitted) == 4 + attempt
-    runner.failed(Lost(), cases[:1])
+    runner.failed(Lost(), cases[:1])  # lost twice: rerun (retries = 2)
+    assert len(submitted) == 4
+    runner.failed(Lost(), cases[:1])  # a third time: failed
+    assert len(submitted) == 4
     (row,) = _rows(tmp_path / "out")
     assert row["status"] == "failed" and "lost with its worker 3 times" in row["error"]
+
+
+def test_modal_files_named_anywhere_are_written_only_inside_the_batch_folder(tmp_path, client):
+    """A base case whose modal files lie up a folder and at an absolute path: the workers
+    write their copies inside their own folders; the user's files are left as they were."""
+    import shutil
+
+    builtin = Path(__file__).resolve().parents[1] / "src/aeroflutter/cases/builtin"
+    doc = builtin_toml("agard445_m0901.toml")
+    data, case_dir = tmp_path / "data", tmp_path / "case"
+    data.mkdir(), case_dir.mkdir()
+    modes = shutil.copy(builtin / doc["structure"]["modes_file"], data / "modes.csv")
+    shapes = shutil.copy(builtin / doc["structure"]["shapes_file"], data / "shapes.csv")
+    doc["structure"]["modes_file"] = "../data/modes.csv"
+    doc["structure"]["shapes_file"] = str(Path(shapes).resolve())
+    (case_dir / "case.toml").write_text(tomli_w.dumps(doc))
+    before = {p: (p.stat().st_mtime_ns, p.read_bytes()) for p in (Path(modes), Path(shapes))}
+    study = parse_study(
+        {"kind": "study", "name": "a", "base": "case.toml", "axes": [{"field": "flow.density",
+         "values": [0.099468]}]}, study_dir=case_dir,
+    )  # fmt: skip
+    assert run_study(study, tmp_path / "out", client=client).statuses == {"ok": 1}
+    assert {p: (p.stat().st_mtime_ns, p.read_bytes()) for p in before} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case", "data", "out"]
+
+
+def test_integer_ranges_set_integers(tmp_path):
+    axis = {"field": "section.mass_ratio", "range": {"min": 10, "max": 30, "count": 3}}
+    study = _study(tmp_path, [axis])
+    assert study.axes[0].integer
+    documents = [case_document(study, c) for c in study_cases(study)]
+    assert [d["section"]["mass_ratio"] for d in documents] == [10, 20, 30]
+    assert all(type(d["section"]["mass_ratio"]) is int for d in documents)
+
+
+def test_a_normal_over_scaled_fields_centres_the_field_on_the_base_value(tmp_path):
+    axis = {"name": "m", "fields": {"section.mass_ratio": 2.0}, "normal": {"std": 1e-3}}
+    study = _study(tmp_path, [axis], sampling="random", samples=200, seed=2)
+    values = [case_document(study, c)["section"]["mass_ratio"] for c in study_cases(study)]
+    assert np.mean(values) == pytest.approx(40.0, rel=1e-3)  # fung_2dof's mass ratio
+
+
+def test_parts_are_numbered_after_the_highest_stored(tmp_path, client):
+    study = _study(tmp_path, [PLUNGE], methods=["determinant"], batch_size=1)
+    run_study(study, tmp_path / "out", client=client)
+    parts = sorted((tmp_path / "out" / "results").glob("part-*.parquet"))
+    assert len(parts) == 5
+    parts[1].unlink()  # a part lost: its case is computed again, into a new part
+    again = run_study(study, tmp_path / "out", client=client)
+    assert again.computed == 1 and len(_rows(tmp_path / "out")) == 5
+    names = sorted(p.name for p in (tmp_path / "out" / "results").glob("part-*.parquet"))
+    assert names[-1] == "part-000005.parquet" and len(names) == 5
+
+
+@pytest.mark.parametrize(
+    "extra", [["--out", "FILE/deeper"], ["--scheduler", "notanaddress"]], ids=["out", "scheduler"]
+)
+def test_a_bad_out_or_scheduler_exits_2(tmp_path, capsys, extra):
+    study = tmp_path / "study.toml"
+    study.write_text(tomli_w.dumps({"kind": "study", "name": "s", "base": "fung_2dof",
+                                    "axes": [PLUNGE]}))  # fmt: skip
+    (tmp_path / "FILE").write_text("a user's file\n")
+    extra = [str(tmp_path / e) if e.startswith("FILE") else e for e in extra]
+    assert main(["sweep", str(study), *extra]) == 2
+    assert capsys.readouterr().err.startswith("aeroflutter: error:")
+    assert (tmp_path / "FILE").read_text() == "a user's file\n"

@@ -4,9 +4,12 @@ Nastran deck sweeps.
 A change names a card by its type and id and a field by pyNastran's attribute name,
 ``"MAT1.1.e"``, ``"PBAR.20.i1"``, ``"CONM2.101.mass"``, ``"GRID.7.xyz.2"`` (an index for
 an array field), ``"FLFACT.1.factors.0"``, or ``"AERO.rho_ref"`` for the single AERO
-card. The new value replaces the card's, and the deck is then read as always: every field
-still goes through the checks of :mod:`aeroflutter.nastran.deck_structure` and
-:mod:`aeroflutter.nastran.deck_aero`.
+card. The new value replaces the card's, the model is cross-referenced again (so that what
+pyNastran derives from the fields, a coordinate system's axes, follows), and the deck is
+then read as always: every field still goes through the checks of
+:mod:`aeroflutter.nastran.deck_structure` and :mod:`aeroflutter.nastran.deck_aero`. Ids
+and references to other cards (``mid``, ``ga``, ``nodes``, ``cp``, ...) are not values a
+study sweeps, and are refused.
 """
 
 from __future__ import annotations
@@ -18,7 +21,19 @@ import numpy as np
 
 from aeroflutter.errors import CaseError
 
-__all__ = ["CARD_TABLES", "apply_card_changes"]
+__all__ = ["CARD_TABLES", "REFERENCE_FIELDS", "apply_card_changes"]
+
+REFERENCE_FIELDS = frozenset(
+    {
+        "eid", "pid", "mid", "mid1", "mid2", "mid3", "nid", "cid", "cp", "cd", "ps", "seid",
+        "ga", "gb", "g1", "g2", "c1", "c2", "nodes", "sid", "igid", "lspan", "lchord",
+        "caero", "box1", "box2", "setg", "rcsid", "acsid", "tid", "density", "mach",
+        "reduced_freq_velocity", "method", "imethod", "nvalue", "offt", "pa", "pb",
+        "x1", "x2", "x3", "g0",
+    }
+)  # fmt: skip
+"""Fields that name other cards or choose options: not values a study sweeps (CBAR's
+orientation x1..x3 and g0 included, which pyNastran resolves when the deck is read)."""
 
 CARD_TABLES = {
     "GRID": "nodes",
@@ -70,6 +85,10 @@ def apply_card_changes(model: Any, changes: Sequence[tuple[str, Any]]) -> None:
         if not rest:
             raise CaseError(path, "name a field of the card")
         field = rest[0]
+        if field in REFERENCE_FIELDS or field.endswith(("_ref", "_id", "_ids")):
+            raise CaseError(
+                path, f"{card.type} {field} is an id or a reference, not a value a study sweeps"
+            )
         if field.startswith("_") or not hasattr(card, field):
             raise CaseError(path, f"{card.type} has no field {field!r} (pyNastran's names)")
         current = getattr(card, field)
@@ -86,3 +105,6 @@ def apply_card_changes(model: Any, changes: Sequence[tuple[str, Any]]) -> None:
         if not hasattr(current, "__setitem__") or index >= len(current):
             raise CaseError(path, f"{card.type} {field} has no entry {index}")
         current[index] = float(value)
+    if changes:
+        model.uncross_reference()  # what pyNastran derives from the fields follows them
+        model.cross_reference()

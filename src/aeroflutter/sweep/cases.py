@@ -156,18 +156,35 @@ def validate_case(document: dict[str, Any], base_dir: Path) -> Any:
 
 
 def check_fields(study: Study) -> None:
-    """Every axis names a field of the base case's schema: the first case is validated,
-    and an unknown key on an axis's path fails the study, not each case."""
+    """Every axis names a field of the base case's schema (a deck: a card field a study
+    can change). Each field is set alone on the base case, to the first case's value, and
+    validated: an unknown key on its path fails the study at once, not each case; a value
+    out of range there only makes such cases invalid."""
     first = next(study_cases(study))
-    try:
-        document = case_document(study, first)
-    except CaseError as error:
-        raise CaseError(f"axes: {error.field}", error.message) from None
-    try:
-        validate_case(document, Path(study.base_dir))
-    except CaseError as error:
-        for i, axis in enumerate(study.axes):
-            for path, _ in axis.fields:
+    if study.sampling == "zip":
+        seen: dict[str, int] = {}
+        for case in study_cases(study):
+            if case.case_id in seen:
+                raise CaseError(
+                    "axes", f"case {case.index} repeats case {seen[case.case_id]}: the same values"
+                )
+            seen[case.case_id] = case.index
+    for i, (axis, value) in enumerate(zip(study.axes, first.values, strict=True)):
+        for path, factor in axis.fields:
+            setting = factor * value
+            if axis.integer and float(setting).is_integer():
+                setting = int(round(setting))
+            if "deck" in study.base_document:
+                document = {**study.base_document, "changes": [[path, setting]]}
+            else:
+                document = copy.deepcopy(study.base_document)
+                try:
+                    _set(document, path, setting)
+                except CaseError as error:
+                    raise CaseError(f"axes.{i}", f"{path!r}: {error.message}") from None
+            try:
+                validate_case(document, Path(study.base_dir))
+            except CaseError as error:
                 if "deck" in document and error.field == path:  # no such card or field
                     raise CaseError(f"axes.{i}", f"{path!r}: {error.message}") from None
                 on_path = error.field.startswith(path) or path.startswith(error.field)

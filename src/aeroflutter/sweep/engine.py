@@ -95,7 +95,7 @@ def study_client(
     if scheduler is not None:
         try:
             return stack.enter_context(Client(scheduler, timeout=30))
-        except (OSError, TimeoutError) as error:
+        except (OSError, TimeoutError, ValueError) as error:
             raise CaseError("--scheduler", f"cannot reach {scheduler}: {error}") from None
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     environ.update(OMP_NUM_THREADS=1, MKL_NUM_THREADS=1, OPENBLAS_NUM_THREADS=1)
@@ -166,7 +166,9 @@ class _Runner:
 
         self.study, self.store, self.client, self.pending = study, store, client, pending
         self.workers = max(len(client.scheduler_info().get("workers", {})), 1)
-        self.files = client.scatter([study.files], broadcast=True)[0] if study.files else {}
+        # the files go with every batch (a few kB to MB): scattered data would be lost
+        # for good with the workers holding it
+        self.files = study.files
         self.running = as_completed()
         self.cases_of: dict[Any, list[StudyCase]] = {}
         self.statuses: dict[str, int] = {}
@@ -211,19 +213,23 @@ class _Runner:
         """A batch that raised (its workers died ``retries`` times) or whose result was
         lost: rerun its cases one by one; a single case that fails so is stored as failed."""
         error = future.exception() if future.status == "error" else None
-        single = cases[0].case_id
-        lost = error is None and len(cases) == 1 and self.lost.get(single, 0) <= self.study.retries
-        if len(cases) > 1 or lost:
-            if len(cases) == 1:
-                self.lost[single] = self.lost.get(single, 0) + 1
+        if error is None:  # lost with its worker: each case counts one loss
+            for case in cases:
+                self.lost[case.case_id] = self.lost.get(case.case_id, 0) + 1
+            for case in cases:
+                times = self.lost[case.case_id]
+                if times > self.study.retries:
+                    message = f"its result was lost with its worker {times} times"
+                    row = {"case_id": case.case_id, **dict.fromkeys(RESULT_FIELDS)}
+                    self.store_rows([row | {"status": "failed", "error": message}], [case])
+                else:
+                    document = case_document(self.study, case)
+                    self.submit([case], [(case.case_id, case.method, document)])
+            return
+        if len(cases) > 1:
             for case in cases:
                 document = case_document(self.study, case)
                 self.submit([case], [(case.case_id, case.method, document)])
-            return
-        if error is None:
-            message = f"its result was lost with its worker {self.lost[single]} times"
-            row = {"case_id": single, **dict.fromkeys(RESULT_FIELDS)}
-            self.store_rows([row | {"status": "failed", "error": message}], cases)
             return
         name = type(error).__name__
         message = (

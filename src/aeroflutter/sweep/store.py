@@ -76,7 +76,8 @@ class ResultStore:
         if not check_folder(study, self.out):
             self._parts.mkdir(parents=True, exist_ok=True)
             _write_atomic(self.out / MANIFEST, json.dumps(_manifest(study), indent=2).encode())
-        self._next = len(self._part_files())
+        numbers = [int(p.stem.removeprefix("part-")) for p in self._part_files()]
+        self._next = max(numbers, default=-1) + 1  # after the highest: never over a part
 
     def _part_files(self) -> list[Path]:
         return sorted(self._parts.glob("part-*.parquet"))
@@ -117,6 +118,9 @@ def check_folder(study: Study, out: Path) -> bool:
     """True when ``out`` holds this study's results (a rerun), False when it is new or
     empty; refuses a file, another study's results, or a folder aeroflutter did not write."""
     manifest = out / MANIFEST
+    for parent in out.parents:
+        if parent.exists() and not parent.is_dir():
+            raise CaseError("--out", f"{parent} is a file: {out} cannot be a folder")
     if out.exists() and not out.is_dir():
         raise CaseError("--out", f"{out} is a file, not a folder")
     if manifest.is_file():

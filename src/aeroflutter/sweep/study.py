@@ -30,8 +30,13 @@ generated case against the case schema later (:mod:`aeroflutter.sweep.cases`).
 
 from __future__ import annotations
 
+import atexit
+import copy
 import hashlib
 import json
+import re
+import shutil
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -48,6 +53,7 @@ from aeroflutter.nastran.cards import DECK_SUFFIXES
 
 __all__ = [
     "MAX_CASES",
+    "RESULT_COLUMNS",
     "Axis",
     "Study",
     "StudyFile",
@@ -58,12 +64,20 @@ __all__ = [
 MAX_CASES = 10_000_000
 """Most cases of one study."""
 
+RESULT_COLUMNS = frozenset(
+    {
+        "case_id", "case_index", "method", "status", "flutter_speed", "flutter_frequency_hz",
+        "reduced_frequency", "divergence_speed", "error", "seconds", "worker",
+    }
+)  # fmt: skip
+"""The columns of a study's rows besides its axes (:mod:`aeroflutter.sweep.store`)."""
+
 
 class RangeTable(StrictModel):
     """``range = { min, max, count }``: evenly spaced values, ends included."""
 
-    min: float
-    max: float
+    min: int | float
+    max: int | float
     count: int = Field(ge=1, le=1_000_000)
 
 
@@ -198,6 +212,14 @@ def _deck_files(deck: Path) -> dict[str, bytes]:
     files: dict[str, bytes] = {}
     folder = deck.parent.resolve()
     for file in deck_files(deck):
+        for include in _INCLUDE_NAME.findall(file.read_text(errors="replace")):
+            name = include.strip()
+            if Path(name).is_absolute() or ".." in Path(name).parts:
+                raise CaseError(
+                    "base",
+                    f"{file.name} includes {name!r}: a study's deck names its INCLUDE files "
+                    "relative to itself and inside its folder (the workers get that folder)",
+                )
         resolved = file.resolve()
         if not resolved.is_relative_to(folder):
             raise CaseError(
@@ -208,10 +230,39 @@ def _deck_files(deck: Path) -> dict[str, bytes]:
     return files
 
 
+_INCLUDE_NAME = re.compile(r"^\s*INCLUDE\s*[,\s]?\s*'?([^'\n]+)'?", re.IGNORECASE | re.MULTILINE)
+
+
+def _relocated(document: dict[str, Any], files: dict[str, bytes]) -> dict[str, Any]:
+    """The base document with its modal files renamed ``modes_file/NAME`` and
+    ``shapes_file/NAME``: where every batch (and the client's validation) writes them,
+    inside a folder of its own, whatever path the case gave."""
+    structure = document.get("structure")
+    if "deck" in document or not isinstance(structure, dict):
+        return document
+    moved = copy.deepcopy(document)
+    for key in ("modes_file", "shapes_file"):
+        if isinstance(structure.get(key), str):
+            moved["structure"][key] = f"{key}/{Path(structure[key]).name}"
+    return moved
+
+
+def _materialized(files: dict[str, bytes]) -> Path:
+    """A folder of the study's own holding its files (removed at exit): the client
+    validates every case against it, as each worker does against its copy."""
+    folder = Path(tempfile.mkdtemp(prefix="aeroflutter-study-"))
+    atexit.register(shutil.rmtree, folder, ignore_errors=True)
+    for name, data in files.items():
+        path = folder / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(data)
+    return folder
+
+
 def _attached_files(document: dict[str, Any], base_dir: Path) -> dict[str, bytes]:
     """The files a case names (``[structure] modes_file``, ``shapes_file``; a deck and its
     INCLUDE files), read once on the client: workers get their contents, never a path on
-    the client's disk."""
+    the client's disk. Modal files are keyed by their relocated names (:func:`_relocated`)."""
     if "deck" in document:
         return _deck_files(base_dir / document["deck"])
     structure = document.get("structure")
@@ -224,7 +275,7 @@ def _attached_files(document: dict[str, Any], base_dir: Path) -> dict[str, bytes
             path = base_dir / name
             if not path.is_file():
                 raise CaseError(f"base: structure.{key}", f"file not found: {path}")
-            files[name] = path.read_bytes()
+            files[f"{key}/{Path(name).name}"] = path.read_bytes()
     return files
 
 
@@ -239,17 +290,24 @@ def _axis(i: int, table: AxisTable) -> Axis:
     if table.range is not None:
         r = table.range
         if r.count == 1 and r.max != r.min:
-            raise CaseError(f"axes[{i}].range", "count = 1 needs min = max")
-        return Axis(
-            name, fields, "values", tuple(float(v) for v in np.linspace(r.min, r.max, r.count))
-        )
+            raise CaseError(f"axes.{i}.range", "count = 1 needs min = max")
+        values = tuple(float(v) for v in np.linspace(r.min, r.max, r.count))
+        integer = isinstance(r.min, int) and isinstance(r.max, int)
+        if integer and not all(v.is_integer() for v in values):
+            raise CaseError(
+                f"axes.{i}.range",
+                f"integer ends {r.min} .. {r.max} in {r.count} values give non-integers",
+            )
+        return Axis(name, fields, "values", values, integer=integer)
     if table.uniform is not None:
         return Axis(name, fields, "uniform", low=table.uniform.min, high=table.uniform.max)
     normal = table.normal
     assert normal is not None
     mean = normal.mean
     if mean is None:
-        raise CaseError(f"axes[{i}].normal.mean", "required here (filled from the base case)")
+        raise CaseError(f"axes.{i}.normal.mean", "required here (filled from the base case)")
+    if normal.relative and mean == 0.0:
+        raise CaseError(f"axes.{i}.normal", "a relative std of a zero mean is zero: give std alone")
     std = normal.std * abs(mean) if normal.relative else normal.std
     return Axis(name, fields, "normal", low=mean, high=std)
 
@@ -259,16 +317,26 @@ def _fill_means(doc: StudyFile, base_document: dict[str, Any]) -> StudyFile:
     axes = []
     for i, axis in enumerate(doc.axes):
         if axis.normal is not None and axis.normal.mean is None:
-            path = axis.field or next(iter(axis.fields or {}))
+            path, factor = (
+                (axis.field, 1.0) if axis.field else next(iter((axis.fields or {}).items()))
+            )
             value: Any = base_document
             for part in path.split("."):
-                value = value.get(part) if isinstance(value, dict) else None
-            if not isinstance(value, int | float) or isinstance(value, bool):
+                if isinstance(value, list) and part.isdigit() and int(part) < len(value):
+                    value = value[int(part)]
+                else:
+                    value = value.get(part) if isinstance(value, dict) else None
+            if not isinstance(value, int | float) or isinstance(value, bool) or factor == 0.0:
                 raise CaseError(
-                    f"axes[{i}].normal.mean",
-                    f"required: the base case gives no number at {path!r} to centre on",
+                    f"axes.{i}.normal.mean",
+                    f"required: the base case gives no number at {path!r} to centre on"
+                    + (
+                        " (a deck's card fields are not read here)"
+                        if "deck" in base_document
+                        else ""
+                    ),
                 )
-            normal = axis.normal.model_copy(update={"mean": float(value)})
+            normal = axis.normal.model_copy(update={"mean": float(value) / factor})
             axis = axis.model_copy(update={"normal": normal})
         axes.append(axis)
     return doc.model_copy(update={"axes": axes})
@@ -279,12 +347,12 @@ def _check_sampling(doc: StudyFile, axes: tuple[Axis, ...]) -> None:
     for i, axis in enumerate(axes):
         if sampled and axis.source == "values":
             raise CaseError(
-                f"axes[{i}]",
+                f"axes.{i}",
                 f'sampling = "{doc.sampling}" draws from distributions: give uniform or normal',
             )
         if not sampled and axis.source != "values":
             raise CaseError(
-                f"axes[{i}]",
+                f"axes.{i}",
                 f'a {axis.source} distribution needs sampling = "random" or "latin-hypercube"',
             )
     if sampled and doc.samples is None:
@@ -296,6 +364,24 @@ def _check_sampling(doc: StudyFile, axes: tuple[Axis, ...]) -> None:
     repeated = sorted({n for n in names if names.count(n) > 1})
     if repeated:
         raise CaseError("axes", f"every axis needs its own name, {repeated} repeat")
+    for i, axis in enumerate(axes):
+        if axis.name in RESULT_COLUMNS:
+            raise CaseError(
+                f"axes.{i}.name", f"{axis.name!r} is a result column: name it otherwise"
+            )
+        if doc.sampling == "grid" and len(set(axis.values)) < len(axis.values):
+            raise CaseError(f"axes.{i}", "a value repeats: each case would be solved twice")
+    paths = [path for axis in axes for path, _ in axis.fields]
+    twice = sorted({p for p in paths if paths.count(p) > 1})
+    if twice:
+        raise CaseError("axes", f"{twice} set by more than one axis: the last would win")
+    if doc.samples is not None and not sampled:
+        raise CaseError("samples", f'for "random" and "latin-hypercube", not "{doc.sampling}"')
+    methods = [canonical_method(m) for m in doc.methods or []]
+    if len(set(methods)) < len(methods):
+        raise CaseError("methods", f"a method repeats: {doc.methods}")
+    if sampled and (doc.samples or 0) * max(len(methods), 1) > MAX_CASES:
+        raise CaseError("samples", f"samples x methods must be at most {MAX_CASES}")
 
 
 def _methods(doc: StudyFile, base_document: dict[str, Any], base_dir: Path) -> tuple[str, ...]:
@@ -341,6 +427,8 @@ def parse_study(
     axes = tuple(_axis(i, a) for i, a in enumerate(doc.axes))
     _check_sampling(doc, axes)
     files = _attached_files(base_document, base_dir)
+    if files:
+        base_document, base_dir = _relocated(base_document, files), _materialized(files)
     methods = _methods(doc, base_document, base_dir)
     for i, method in enumerate(methods):
         if method not in SOLVERS and method != "deck":
