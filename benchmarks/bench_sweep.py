@@ -10,8 +10,9 @@ frequency (100 x 100 for 10,000 cases), solved by one method. Printed, in one ru
   in a worker), cases per second;
 - the study on a LocalCluster of 1 and of 2 workers (cluster start included, and
   reported apart), cases per second, and the 2-worker speed-up over 1;
-- the overhead per case: (study time x workers - loop time) / cases, what the engine,
-  the scheduler, validation and Parquet add to each case;
+- the overhead per case: (study time x workers - loop time) / cases, against the loop;
+  and the engine's own share, (study time - the cases' time on the workers / workers) /
+  cases, what the scheduler, batching, validation and Parquet add beyond the solves;
 - the client's peak memory (RSS, sampled every 0.1 s by a thread) at the start, after the
   first tenth and at the end of each study run: flat means the client holds no more than
   its window of batches.
@@ -115,10 +116,18 @@ def main() -> None:
                 run = run_study(study, folder / f"out-{workers}", client=client)
             rates[workers] = run.computed / run.seconds
             overhead = (run.seconds * workers - loop) / n
+            import pyarrow.parquet as pq
+
+            on_workers = sum(
+                pq.read_table(folder / f"out-{workers}" / "results").column("seconds").to_pylist()
+            )
+            engine = (run.seconds - on_workers / workers) / n
             print(
                 f"{workers} worker(s): cluster start {started:.1f} s; study {run.seconds:.1f} s, "
                 f"{rates[workers]:.1f} cases/s ({run.statuses}); overhead per case "
-                f"{overhead * 1e3:+.2f} ms against the loop's {loop / n * 1e3:.2f} ms; client "
+                f"{overhead * 1e3:+.2f} ms against the loop's {loop / n * 1e3:.2f} ms (a case "
+                f"takes {on_workers / n * 1e3:.2f} ms on a worker; the engine's own share "
+                f"{engine * 1e3:+.3f} ms); client "
                 f"RSS peak {memory.at(0.1):.0f} MB at 10 %, {memory.at(0.5):.0f} MB at 50 %, "
                 f"{memory.at(1.0):.0f} MB at the end"
             )

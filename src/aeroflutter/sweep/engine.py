@@ -107,6 +107,9 @@ def study_client(
                 # one task at a time on each worker: a worker's death then counts against
                 # the task it was running only, never against one queued behind it
                 "distributed.scheduler.worker-saturation": 1.0,
+                # no statistical profiler in the workers: its 10 ms stack samples hold
+                # the interpreter lock beside a solver running milliseconds per case
+                "distributed.worker.profile.enabled": False,
                 "distributed.nanny.pre-spawn-environ": environ,
             }
         )
