@@ -26,7 +26,7 @@ from hypothesis import strategies as st
 from aeroflutter.cases.library import builtin_toml
 from aeroflutter.cli import main
 from aeroflutter.errors import CaseError
-from aeroflutter.studies.thesis_wings import nine_wing_case_data
+from aeroflutter.studies.thesis_wings import nine_wing_case_data, nine_wing_study_data
 from aeroflutter.sweep.cases import axis_values, case_document, study_cases
 from aeroflutter.sweep.engine import run_study, study_client
 from aeroflutter.sweep.store import ResultStore
@@ -230,20 +230,7 @@ def test_a_case_that_kills_its_workers_is_failed_after_its_retries(tmp_path, cli
 
 def test_the_nine_wing_table_from_a_study_equals_the_serial_one(tmp_path, client):
     base = nine_wing_case_data(10.0, 0.02)
-    data = {
-        "kind": "study",
-        "name": "nine wings",
-        "base": "nine wings",
-        "methods": ["k", "pk"],
-        "axes": [
-            {"name": "aspect ratio", "fields": {"wing.semi_span": 0.5}, "values": [6, 10, 14]},
-            {
-                "name": "thickness ratio",
-                "fields": {"wing.root.thickness": 1.0, "wing.tip.thickness": 1.0},
-                "values": [0.01, 0.02, 0.03],
-            },
-        ],
-    }
+    data = nine_wing_study_data([6, 10, 14], [0.01, 0.02, 0.03])
     study = parse_study(data, study_dir=tmp_path, base_document=base)
     run_study(study, tmp_path / "out", client=client)
     from aeroflutter.cases.loader import parse_case

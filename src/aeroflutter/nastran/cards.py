@@ -25,6 +25,7 @@ __all__ = [
     "SUPPORTED_CARDS",
     "CardLine",
     "deck_files",
+    "include_names",
     "scan_cards",
     "unsupported_cards",
 ]
@@ -144,6 +145,16 @@ def unsupported_cards(path: Path) -> list[CardLine]:
     return [card for card in scan_cards(path) if card.name not in SUPPORTED_CARDS]
 
 
+def include_names(path: Path) -> list[str]:
+    """The file names the INCLUDE statements of one file give, as written, in any section."""
+    names = []
+    for line in _read(path, "INCLUDE").splitlines():
+        include = _INCLUDE.match(line)
+        if include:
+            names.append(include.group(1).strip())
+    return names
+
+
 def deck_files(path: Path) -> list[Path]:
     """The deck at ``path`` and every file its INCLUDE statements name, at any depth and in
     any section, in the order met (each once)."""
@@ -155,10 +166,8 @@ def deck_files(path: Path) -> list[Path]:
         if file in files:
             return
         files.append(file)
-        for line in _read(file, "INCLUDE" if depth else "deck").splitlines():
-            include = _INCLUDE.match(line)
-            if include:
-                visit(file.parent / include.group(1).strip(), depth + 1)
+        for name in include_names(file):
+            visit(file.parent / name, depth + 1)
 
     visit(path, 0)
     return files

@@ -14,7 +14,11 @@ from aeroflutter.pipeline import run_case
 from aeroflutter.records.json_record import analysis_to_json
 from aeroflutter.studies import data as study
 from aeroflutter.studies.solved import critical_frequency_hz, critical_speed, flutter_rows, vg_plot
-from aeroflutter.studies.thesis_wings import SEA_LEVEL_DENSITY, nine_wing_case_data
+from aeroflutter.studies.thesis_wings import (
+    SEA_LEVEL_DENSITY,
+    nine_wing_case_data,
+    nine_wing_study_data,
+)
 
 __all__ = ["NineWingStudy", "compute_nine_wings"]
 
@@ -57,24 +61,7 @@ def _nine_wing_study(spec: NineWingStudy, base: int) -> Any:
     from aeroflutter.sweep.store import ResultStore
     from aeroflutter.sweep.study import parse_study
 
-    data = {
-        "kind": "study",
-        "name": "Chapter 3: nine strip-theory wings",
-        "base": "nine_wing_case_data",
-        "methods": ["k", "pk"],
-        "axes": [
-            {
-                "name": "aspect ratio",
-                "fields": {"wing.semi_span": 0.5},  # chord 1 m: l = AR c / 2
-                "values": list(spec.aspect_ratios),
-            },
-            {
-                "name": "thickness ratio",
-                "fields": {"wing.root.thickness": 1.0, "wing.tip.thickness": 1.0},
-                "values": list(spec.thickness_ratios),
-            },
-        ],
-    }
+    data = nine_wing_study_data(spec.aspect_ratios, spec.thickness_ratios)
     document = nine_wing_case_data(1.0, 0.01, bending=base, torsion=base)
     with tempfile.TemporaryDirectory(prefix="aeroflutter-chapter3-") as folder:
         sweep = parse_study(data, study_dir=Path(folder), base_document=document)

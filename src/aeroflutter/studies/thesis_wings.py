@@ -17,6 +17,7 @@ elements (200), and analytic modes for the uniform beam.
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from typing import Any
 
 from aeroflutter.studies.references import (
@@ -32,6 +33,7 @@ __all__ = [
     "agard_case_data",
     "beam_case_data",
     "nine_wing_case_data",
+    "nine_wing_study_data",
     "with_lattice",
 ]
 
@@ -113,6 +115,32 @@ def nine_wing_case_data(
         torsion,
         theodorsen,
     )
+
+
+def nine_wing_study_data(
+    aspect_ratios: Sequence[float], thickness_ratios: Sequence[float]
+) -> dict[str, Any]:
+    """The nine wings as a study (parsed-TOML form) over :func:`nine_wing_case_data`'s
+    case: the aspect ratio sets the semi-span (chord 1 m: l = AR c / 2), the thickness
+    ratio the root and tip thickness; k and p-k on each."""
+    return {
+        "kind": "study",
+        "name": "Chapter 3: nine strip-theory wings",
+        "base": "nine_wing_case_data",
+        "methods": ["k", "pk"],
+        "axes": [
+            {
+                "name": "aspect ratio",
+                "fields": {"wing.semi_span": 0.5},
+                "values": list(aspect_ratios),
+            },
+            {
+                "name": "thickness ratio",
+                "fields": {"wing.root.thickness": 1.0, "wing.tip.thickness": 1.0},
+                "values": list(thickness_ratios),
+            },
+        ],
+    }
 
 
 def beam_case_data(

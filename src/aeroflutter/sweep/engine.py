@@ -218,30 +218,28 @@ class _Runner:
         error = future.exception() if future.status == "error" else None
         if error is None:  # lost with its worker: each case counts one loss
             for case in cases:
-                self.lost[case.case_id] = self.lost.get(case.case_id, 0) + 1
-            for case in cases:
-                times = self.lost[case.case_id]
+                times = self.lost[case.case_id] = self.lost.get(case.case_id, 0) + 1
                 if times > self.study.retries:
-                    message = f"its result was lost with its worker {times} times"
-                    row = {"case_id": case.case_id, **dict.fromkeys(RESULT_FIELDS)}
-                    self.store_rows([row | {"status": "failed", "error": message}], [case])
+                    self.store_failed(case, f"its result was lost with its worker {times} times")
                 else:
-                    document = case_document(self.study, case)
-                    self.submit([case], [(case.case_id, case.method, document)])
-            return
-        if len(cases) > 1:
+                    self.resubmit(case)
+        elif len(cases) > 1:
             for case in cases:
-                document = case_document(self.study, case)
-                self.submit([case], [(case.case_id, case.method, document)])
-            return
-        name = type(error).__name__
-        message = (
-            f"killed every worker that ran it, as often as the scheduler allows ({name}: {error})"
-            if name == "KilledWorker"
-            else f"{name}: {error}"
-        )
-        row = {"case_id": cases[0].case_id, **dict.fromkeys(RESULT_FIELDS)}
-        self.store_rows([row | {"status": "failed", "error": message}], cases)
+                self.resubmit(case)
+        else:
+            name = type(error).__name__
+            killed = "killed every worker that ran it, as often as the scheduler allows"
+            reason = f"{killed} ({name}: {error})" if name == "KilledWorker" else f"{name}: {error}"
+            self.store_failed(cases[0], reason)
+
+    def resubmit(self, case: StudyCase) -> None:
+        """Submit one case as a batch of its own."""
+        self.submit([case], [(case.case_id, case.method, case_document(self.study, case))])
+
+    def store_failed(self, case: StudyCase, message: str) -> None:
+        """Store one case as failed with ``message``."""
+        row = {"case_id": case.case_id, **dict.fromkeys(RESULT_FIELDS)}
+        self.store_rows([row | {"status": "failed", "error": message}], [case])
 
     def run(self, chunks: Iterator[list[StudyCase]]) -> None:
         for _ in range(IN_FLIGHT_PER_WORKER * self.workers):
@@ -291,8 +289,10 @@ def run_study(
     start = time.perf_counter()
     check_fields(study)
     done = ResultStore(study, out).stored_ids() if check_folder(study, Path(out)) else set()
-    everything = sum(1 for _ in study_cases(study))
-    pending = sum(1 for c in study_cases(study) if c.case_id not in done)
+    everything = pending = 0
+    for case in study_cases(study):
+        everything += 1
+        pending += case.case_id not in done
     if pending == 0:
         return StudyRun(everything, everything, 0, {}, time.perf_counter() - start, 0)
     with ExitStack() as stack:

@@ -34,7 +34,6 @@ import atexit
 import copy
 import hashlib
 import json
-import re
 import shutil
 import tempfile
 from dataclasses import dataclass
@@ -207,13 +206,12 @@ def _base_case(base: str, study_dir: Path) -> tuple[dict[str, Any], Path, str]:
 
 def _deck_files(deck: Path) -> dict[str, bytes]:
     """A deck and its INCLUDE files, by their paths relative to the deck's folder."""
-    from aeroflutter.nastran.cards import deck_files
+    from aeroflutter.nastran.cards import deck_files, include_names
 
     files: dict[str, bytes] = {}
     folder = deck.parent.resolve()
     for file in deck_files(deck):
-        for include in _INCLUDE_NAME.findall(file.read_text(errors="replace")):
-            name = include.strip()
+        for name in include_names(file):
             if Path(name).is_absolute() or ".." in Path(name).parts:
                 raise CaseError(
                     "base",
@@ -228,9 +226,6 @@ def _deck_files(deck: Path) -> dict[str, bytes]:
             )
         files[resolved.relative_to(folder).as_posix()] = resolved.read_bytes()
     return files
-
-
-_INCLUDE_NAME = re.compile(r"^\s*INCLUDE\s*[,\s]?\s*'?([^'\n]+)'?", re.IGNORECASE | re.MULTILINE)
 
 
 def _relocated(document: dict[str, Any], files: dict[str, bytes]) -> dict[str, Any]:

@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from aeroflutter.cases.loader import parse_case
 from aeroflutter.errors import CaseError, NumericalRangeError
 from aeroflutter.flutter.result import FlutterResult
 from aeroflutter.pipeline import run_case
+from aeroflutter.sweep.cases import validate_case
 
 __all__ = ["RESULT_FIELDS", "run_batch", "solve_case"]
 
@@ -41,13 +41,12 @@ RESULT_FIELDS = (
 def _results(document: dict[str, Any], method: str, base_dir: Path) -> list[FlutterResult]:
     """The flutter results of a case (one), or of a deck (one per Mach number and density
     of its flutter requests)."""
+    case = validate_case(document, base_dir)
     if "deck" in document:
-        from aeroflutter.nastran.deck import read_deck
         from aeroflutter.pipeline.deck import run_deck
 
-        changes = [(str(path), value) for path, value in document.get("changes", [])]
-        return [a.result for a in run_deck(read_deck(base_dir / document["deck"], changes))]
-    return [run_case(parse_case(document, base_dir=base_dir), method=method).result]
+        return [a.result for a in run_deck(case)]
+    return [run_case(case, method=method).result]
 
 
 def solve_case(document: dict[str, Any], method: str, base_dir: Path) -> dict[str, Any]:

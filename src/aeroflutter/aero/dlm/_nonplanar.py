@@ -21,10 +21,12 @@ reproduces it; tests/test_dlm_nonplanar.py compares the AIC with PanelAero's.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
 from aeroflutter.aero.dlm._kernel import (
     _ON_LINE,
+    BoolArray,
+    ComplexArray,
+    FloatArray,
     _fit,
     _kernel_geometry,
     _one_minus_u_over_root,
@@ -38,10 +40,6 @@ __all__ = [
     "line_moments",
     "nonplanar_incremental_kernels",
 ]
-
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
-BoolArray = NDArray[np.bool_]
 
 
 # Nastran's thresholds (as PanelAero reproduces them, Rodden et al. 1971, 1998): a receiving
